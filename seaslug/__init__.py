@@ -1,0 +1,1 @@
+"""SeaSlug autopilot: command line, configuration and the SITL launcher."""
