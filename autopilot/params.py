@@ -1,0 +1,202 @@
+"""The single parameter table of the autopilot, and the store that validates, persists and documents it.
+
+Every gain, threshold and switch the core uses is a row of `PARAMETERS`; the MAVLink parameter
+service, persistence, the docs (`generate_markdown`) and the GCS metadata are all derived from it.
+Where a parameter existed in the 2015 firmware its name there is given in the description
+(firmware_facts §4.5); units are SI unless stated (angles in degrees where an operator types them).
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from pathlib import Path
+
+from autopilot.api import Mode, ParamResult, ParamSpec
+
+PARAM_NAME_MAX = 16  # MAVLink param_id length
+
+PARAMETERS: tuple[ParamSpec, ...] = (
+    # --- vehicle geometry and sensing (thesis §3.2, §4.2) ---
+    ParamSpec("WHEELBASE", 5.8789, 0.5, 50.0, "m",
+              "Inverse-bicycle model length L of eq. 4.21 (firmware Wheelbase)."),
+    ParamSpec("GPS_SLEW_LIMIT", 11.0, 0.5, 100.0, "m/s",
+              "GPS fixes implying a jump faster than this are discarded as outliers, in either "
+              "direction (firmware Gps_SlewLimit, was 1000 x 1e-7 deg per tick)."),
+    ParamSpec("GPS_STARTUP_FIX", 5, 1, 100, "",
+              "Consecutive good 3D fixes needed before the position is trusted (thesis §4.2.1).",
+              integer=True),
+    ParamSpec("LEVER_ARM_EN", 1, 0, 1, "",
+              "1 = correct GPS position and velocity for the antenna lever arm, eq. 4.16 "
+              "(firmware L2+_OffsetFix).", integer=True),
+    ParamSpec("GPS_OFFSET_X", -2.709, -20.0, 20.0, "m",
+              "GPS antenna position forward of the centre of rotation (thesis §4.2.4)."),
+    ParamSpec("GPS_OFFSET_Y", -0.155, -10.0, 10.0, "m",
+              "GPS antenna position to starboard of the centre of rotation (thesis §4.2.4)."),
+    ParamSpec("IMU_LPF_HZ", 2.0, 0.05, 25.0, "Hz",
+              "Cutoff of the exponentially weighted low-pass on the yaw rate (thesis §4.3)."),
+    # --- L2+ guidance and rudder mapping (thesis §4.4) ---
+    ParamSpec("L2_TSTAR", 12.0, 1.0, 60.0, "s",
+              "L2+ look-ahead time T*; L2 = T* |Vg| (firmware L2+_T*)."),
+    ParamSpec("L2_MSTAR", 2.0, 0.1, 10.0, "",
+              "L2+ along-track gain M*: far from the path the aim point is at most M* L2 down the "
+              "path (firmware L2+_MaxDownPath*)."),
+    ParamSpec("L2_INTERCEPT", 30.0, 1.0, 89.0, "deg",
+              "L2+ maximum intercept angle gamma_max (firmware L2+_TanInter held its tangent)."),
+    ParamSpec("YAW_RATE_K", 0.4, 0.0, 5.0, "m/s",
+              "Yaw-rate feedback gain K_psidot in the rudder mapping (firmware L2+_KPsiDot)."),
+    ParamSpec("RUDDER_MAX", 45.0, 1.0, 45.0, "deg", "Rudder command saturation."),
+    ParamSpec("INIT_POINT_DIST", 0.0, 0.0, 1000.0, "m",
+              "Initial point this far before the first waypoint, on the first leg's line, is "
+              "reached first; 0 = none (thesis §4.4.1)."),
+    # --- missions (thesis §2.6) ---
+    ParamSpec("WP_SWITCH_DIST", 10.0, 1.0, 200.0, "m",
+              "A waypoint is reached when the distance to it is below this (firmware "
+              "L2+_SwitchDist); consecutive waypoints must be at least this far apart."),
+    ParamSpec("MIS_END_ACTION", 0, 0, 1, "",
+              "After the last waypoint: 0 = Hold, 1 = loop back to the first waypoint.",
+              integer=True),
+    # --- throttle and speed control (thesis §4.1, future work 1) ---
+    ParamSpec("MIS_THROTTLE", 1.0, 0.0, 1.0, "",
+              "Fixed open-loop throttle in Auto and Return when no speed setpoint is set "
+              "(the thesis ran missions at full throttle)."),
+    ParamSpec("SPD_KP", 0.5, 0.0, 5.0, "1/(m/s)", "Speed controller proportional gain."),
+    ParamSpec("SPD_KI", 0.2, 0.0, 5.0, "1/m", "Speed controller integral gain."),
+    ParamSpec("SPD_FF", 0.55, 0.0, 2.0, "1/(m/s)",
+              "Speed controller feed-forward: throttle per m/s of setpoint (1/1.8 for the thesis' "
+              "linear throttle-to-speed map)."),
+    ParamSpec("SPD_MAX", 2.0, 0.1, 5.0, "m/s", "Largest speed setpoint accepted."),
+    # --- health and faults (thesis §2.7, firmware_facts §3.3) ---
+    ParamSpec("GCS_TIMEOUT", 30.0, 1.0, 3600.0, "s",
+              "Ground-station silence that puts the boat in Fault (firmware GCS_DISCONNECTION_TIME)."),
+    ParamSpec("GPS_BAD_TIMEOUT", 10.0, 0.5, 600.0, "s",
+              "GPS without a good fix this long puts the boat in Fault (firmware "
+              "GPS_DISCONNECTION_TIME)."),
+    ParamSpec("SENSOR_TIMEOUT", 1.25, 0.1, 10.0, "s",
+              "A sensor is disabled/inactive when no (valid) data arrived for this long "
+              "(firmware SENSOR_TIMEOUT)."),
+    ParamSpec("NODE_TIMEOUT", 1.0, 0.1, 10.0, "s",
+              "A node's STATUS entry is forgotten after this long (firmware NODE_TIMEOUT)."),
+    ParamSpec("STALL_TIME", 3.0, 0.5, 60.0, "s",
+              "Rudder or propeller not following its command for this long counts as stalled."),
+    ParamSpec("STALL_RUD_ERR", 10.0, 1.0, 45.0, "deg",
+              "Rudder error above this while commanded is 'not following' for the stall check."),
+    ParamSpec("STALL_PROP_RPM", 5.0, 0.0, 200.0, "rpm",
+              "Propeller speed below this with throttle above 0.2 is 'not following'."),
+    ParamSpec("MAN_TIMEOUT", 1.0, 0.1, 10.0, "s",
+              "Manual mode goes neutral when MANUAL_CONTROL stops for this long.", locked_in_auto=False),
+)
+
+
+class ParameterStore:
+    """`ParameterTable` backed by `PARAMETERS`: validated sets, JSON persistence, markdown docs."""
+
+    def __init__(self, specs: tuple[ParamSpec, ...] = PARAMETERS) -> None:
+        for spec in specs:
+            if len(spec.name) > PARAM_NAME_MAX:
+                raise ValueError(f"parameter name {spec.name!r} is longer than {PARAM_NAME_MAX}")
+        self._specs = specs
+        self._index = {spec.name: i for i, spec in enumerate(specs)}
+        self._values = [float(spec.default) for spec in specs]
+        self.revision = 0  # bumped on every accepted change, so users can cache derived values
+
+    def specs(self) -> tuple[ParamSpec, ...]:
+        return self._specs
+
+    def index(self, name: str) -> int | None:
+        return self._index.get(name)
+
+    def get(self, name: str) -> float:
+        return self._values[self._index[name]]
+
+    def check(self, name: str, value: float, mode: Mode) -> str:
+        """Why `value` cannot be given to `name` in `mode` ("" when it can)."""
+        i = self._index.get(name)
+        if i is None:
+            return f"unknown parameter {name!r}"
+        spec = self._specs[i]
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            return f"{name}: value {value!r} is not a number"
+        value = float(value)
+        if not math.isfinite(value):
+            return f"{name}: value {value} is not finite"
+        if spec.integer and value != round(value):
+            return f"{name}: value {value} must be a whole number"
+        if not spec.minimum <= value <= spec.maximum:
+            return f"{name}: value {value:g} out of range {spec.minimum:g}..{spec.maximum:g} {spec.units}".rstrip()
+        # Return navigates autonomously too, so it locks the same parameters as Auto.
+        if spec.locked_in_auto and mode in (Mode.AUTO, Mode.RETURN) and value != self._values[i]:
+            return f"{name} cannot be changed in {mode.value} mode"
+        return ""
+
+    def set(self, name: str, value: float, mode: Mode) -> ParamResult:
+        reason = self.check(name, value, mode)
+        i = self._index.get(name)
+        current = self._values[i] if i is not None else math.nan
+        if reason:
+            return ParamResult(False, current, reason)
+        self._values[i] = float(value)
+        self.revision += 1
+        return ParamResult(True, self._values[i])
+
+    def as_dict(self) -> dict[str, float]:
+        return {spec.name: self._values[i] for i, spec in enumerate(self._specs)}
+
+    def save(self, path: str | Path) -> ParamResult:
+        """Write all values as JSON atomically (temp file, fsync, os.replace); never leaves a torn file."""
+        path = Path(path)
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
+            try:
+                with os.fdopen(fd, "w") as handle:
+                    json.dump(self.as_dict(), handle, indent=1, sort_keys=True)
+                    handle.flush()
+                    os.fsync(handle.fileno())
+                os.replace(tmp, path)
+            except BaseException:
+                Path(tmp).unlink(missing_ok=True)
+                raise
+        except OSError as exc:
+            return ParamResult(False, math.nan, f"cannot save parameters to {path}: {exc}")
+        return ParamResult(True, math.nan)
+
+    def load(self, path: str | Path) -> list[str]:
+        """Load values saved by `save`. Returns the reasons for anything not taken (empty = all fine).
+
+        A missing or corrupt file leaves the defaults in force; a single bad or unknown entry is
+        skipped with its reason while the others are still loaded.
+        """
+        path = Path(path)
+        try:
+            data = json.loads(path.read_text())
+        except FileNotFoundError:
+            return [f"no parameter file at {path}; using defaults"]
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+            return [f"parameter file {path} is unreadable ({exc}); using defaults"]
+        if not isinstance(data, dict):
+            return [f"parameter file {path} does not hold a JSON object; using defaults"]
+        reasons = []
+        for name, value in data.items():
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                reasons.append(f"{name}: stored value {value!r} is not a number; keeping default")
+                continue
+            result = self.set(name, value, Mode.MANUAL)
+            if not result.accepted:
+                reasons.append(f"{result.reason}; keeping default")
+        return reasons
+
+    def generate_markdown(self) -> str:
+        lines = [
+            "| Name | Default | Range | Units | Type | Locked in Auto | Description |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        for spec in self._specs:
+            kind = "integer" if spec.integer else "real"
+            locked = "yes" if spec.locked_in_auto else "no"
+            lines.append(
+                f"| `{spec.name}` | {spec.default:g} | {spec.minimum:g} .. {spec.maximum:g} | "
+                f"{spec.units} | {kind} | {locked} | {spec.description} |"
+            )
+        return "\n".join(lines) + "\n"
