@@ -13,7 +13,7 @@ $(STAMP): pyproject.toml
 install: $(STAMP)
 
 sitl: $(STAMP)
-	$(VENV)/bin/seaslug sitl
+	$(VENV)/bin/seaslug sitl $(ARGS)
 
 test: $(STAMP)
 	$(VENV)/bin/python -m pytest -q

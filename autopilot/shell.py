@@ -1,0 +1,116 @@
+"""The thin asyncio shell: the only part of the autopilot that reads a clock or touches a socket.
+
+Every 10 ms, on a deadline schedule, it drains the CAN bus and the MAVLink links, hands what arrived
+to the functional core and the MAVLink services, and sends what they return. Nothing here decides
+anything about the boat.
+"""
+from __future__ import annotations
+
+import asyncio
+import logging
+import time
+from dataclasses import dataclass, field
+from typing import Callable, Protocol, Sequence
+
+import can
+
+from autopilot.api import VehicleCore
+from autopilot.loop_timing import DeadlineSchedule, TimingStats
+
+log = logging.getLogger("seaslug.autopilot")
+
+CONTROL_PERIOD_S = 0.01
+MAX_FRAMES_PER_STEP = 2000  # a flooded bus must not starve the control step
+
+
+class MavlinkPort(Protocol):
+    """What the shell needs of the link layer (gcs_bridge)."""
+
+    def receive_pending(self) -> list[tuple[object, object]]:
+        """Messages received since the last call, with the peer each came from."""
+
+    def send(self, msg: object, peer: object | None = None) -> None:
+        """Send to every link (peer None) or to one ground station."""
+
+
+class MavlinkServicesPort(Protocol):
+    def handle(self, t: float, msg: object, sender: object) -> Sequence[object]: ...
+
+    def tick(self, t: float) -> Sequence[object]: ...
+
+
+@dataclass
+class BusCounters:
+    received: int = 0
+    sent: int = 0
+    send_errors: int = 0
+    receive_errors: int = 0
+    truncated_steps: int = 0
+
+
+@dataclass
+class AutopilotShell:
+    core: VehicleCore
+    services: MavlinkServicesPort
+    bus: can.BusABC
+    link: MavlinkPort
+    deliver: Callable[[object], None]  # sends one of the services' outgoing items through `link`
+    period: float = CONTROL_PERIOD_S
+    clock: Callable[[], float] = time.monotonic
+    timing: TimingStats = field(default_factory=TimingStats)
+    counters: BusCounters = field(default_factory=BusCounters)
+    after_step: Callable[[float], None] | None = None  # e.g. the datalogger
+
+    def _drain_bus(self) -> list[can.Message]:
+        frames: list[can.Message] = []
+        while len(frames) < MAX_FRAMES_PER_STEP:
+            try:
+                frame = self.bus.recv(timeout=0.0)
+            except (can.CanError, OSError, ValueError) as exc:
+                self.counters.receive_errors += 1
+                log.warning("CAN receive failed: %s", exc)
+                break
+            if frame is None:
+                break
+            frames.append(frame)
+        else:
+            self.counters.truncated_steps += 1
+        self.counters.received += len(frames)
+        return frames
+
+    def _send_frames(self, frames: Sequence[can.Message]) -> None:
+        for frame in frames:
+            try:
+                self.bus.send(frame, timeout=0.0)
+                self.counters.sent += 1
+            except (can.CanError, OSError) as exc:
+                self.counters.send_errors += 1
+                log.warning("CAN send of 0x%X failed: %s", frame.arbitration_id, exc)
+
+    def step(self, t: float) -> None:
+        """One control period at shell time t (seconds since start)."""
+        outgoing: list[object] = []
+        for msg, sender in self.link.receive_pending():
+            outgoing.extend(self.services.handle(t, msg, sender))
+        self._send_frames(self.core.step(t, self._drain_bus()))
+        outgoing.extend(self.services.tick(t))
+        for item in outgoing:
+            self.deliver(item)
+        if self.after_step is not None:
+            self.after_step(t)
+
+    async def run(self, stop: asyncio.Event) -> TimingStats:
+        t0 = self.clock()
+        schedule = DeadlineSchedule(self.period, start=t0)
+        while not stop.is_set():
+            delay = schedule.due() - self.clock()
+            if delay > 0:
+                await asyncio.sleep(delay)
+            else:
+                await asyncio.sleep(0)  # let the link tasks run even when behind
+            started = self.clock()
+            self.step(started - t0)
+            finished = self.clock()
+            self.timing.record(finished - started, started - schedule.due())
+            schedule.advance(finished)
+        return self.timing

@@ -1,0 +1,80 @@
+"""Start `seaslug sitl` as a child process for end-to-end tests, and prove it leaves nothing behind."""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+
+def _pids_in_session(session_id: int) -> list[int]:
+    pids = []
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        # fields after the command name: state ppid pgrp session ...
+        if int(fields[3]) == session_id and fields[0] != "Z":
+            pids.append(int(entry.name))
+    return pids
+
+
+class SitlProcess:
+    """`seaslug sitl` in its own session, so every process it starts can be found afterwards."""
+
+    def __init__(self, tmp_path: Path, *extra_args: str):
+        self.log_path = tmp_path / "sitl.log"
+        self.tmp_path = tmp_path
+        self.extra_args = extra_args
+        self.proc: subprocess.Popen | None = None
+
+    def __enter__(self) -> "SitlProcess":
+        config = self.tmp_path / "seaslug.toml"
+        config.write_text(
+            "[parameters]\n"
+            f'storage = "{self.tmp_path / "parameters.json"}"\n'
+            f'mission_storage = "{self.tmp_path / "mission.json"}"\n'
+            "[log]\n"
+            f'directory = "{self.tmp_path / "logs"}"\n'
+        )
+        self._log = open(self.log_path, "wb")
+        self.proc = subprocess.Popen(
+            [sys.executable, "-m", "seaslug.cli", "sitl", "--config", str(config), *self.extra_args],
+            stdout=self._log,
+            stderr=subprocess.STDOUT,
+            start_new_session=True,
+        )
+        return self
+
+    def log(self) -> str:
+        return self.log_path.read_text(errors="replace")
+
+    def stop(self, timeout: float = 20.0) -> int:
+        """Ctrl-C, as a user would; returns the exit code."""
+        assert self.proc is not None
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGINT)
+        try:
+            return self.proc.wait(timeout=timeout)
+        finally:
+            self._log.close()
+
+    def leftover_pids(self) -> list[int]:
+        assert self.proc is not None
+        deadline = time.monotonic() + 5.0
+        while (pids := _pids_in_session(self.proc.pid)) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        return pids
+
+    def __exit__(self, *exc) -> None:
+        if self.proc is None:
+            return
+        if self.proc.poll() is None:
+            self.stop()
+        for pid in _pids_in_session(self.proc.pid):
+            os.kill(pid, signal.SIGKILL)
