@@ -1,0 +1,44 @@
+"""Opening the SeaSlug CAN bus through any python-can interface.
+
+Field: `socketcan` on `can0` (the [can] section). SITL: `socketcand` against the loopback hub
+(`seaslug can-hub`, host/port/channel from the [sitl] section).
+"""
+from __future__ import annotations
+
+import logging
+
+import can
+
+from seaslug.config import Config
+
+
+class CanBusUnavailable(OSError):
+    """The configured CAN interface could not be opened; the message says which and why."""
+
+
+def open_bus(interface: str, channel: str, **kwargs) -> can.BusABC:
+    """`can.Bus(interface=..., channel=..., **kwargs)` with a clear error when it cannot be opened.
+
+    For `socketcand`, pass host= and port=; the client's per-TCP-chunk "incomplete message" warnings
+    are silenced, since partial reads are normal at high frame rates.
+    """
+    if interface == "socketcand":
+        missing = {"host", "port"} - set(kwargs)
+        if missing:
+            raise CanBusUnavailable(f"socketcand needs {sorted(missing)}")
+        logging.getLogger("can.socketcand").setLevel(logging.ERROR)
+    try:
+        return can.Bus(interface=interface, channel=channel, **kwargs)
+    except (can.CanError, OSError, ValueError, ImportError) as exc:
+        where = f"{kwargs['host']}:{kwargs['port']} " if interface == "socketcand" else ""
+        raise CanBusUnavailable(f"cannot open CAN interface {interface!r} channel {channel!r} {where}: {exc}") from exc
+
+
+def open_bus_from_config(cfg: Config) -> can.BusABC:
+    """The bus named by the configuration's [can] section ([sitl] host/port/channel for socketcand)."""
+    can_cfg = cfg.section("can")
+    interface = can_cfg["interface"]
+    if interface == "socketcand":
+        sitl = cfg.section("sitl")
+        return open_bus("socketcand", sitl["can_hub_channel"], host=sitl["can_hub_host"], port=sitl["can_hub_port"])
+    return open_bus(interface, can_cfg["channel"], bitrate=can_cfg["bitrate"])

@@ -1,0 +1,205 @@
+"""NMEA 2000 PGNs on python-can frames, through the `nmea2000` package (canboat database), in SI units.
+
+Field ids are canboat's (e.g. 129025 `latitude`, `longitude`); values are SI (rad, m/s, K, Pa, ratio),
+except latitude/longitude in degrees as canboat defines them. Lookup fields are raw integer codes both
+ways (labels are also accepted on encode); time fields are seconds since midnight and date fields days
+since 1970-01-01, as plain numbers. None or NaN means "not available" (written as canboat's all-ones).
+Reserved fields are written as canboat writes them (all ones) and are left out of decoded fields.
+PGN 127173 (not in canboat) goes through `canbus.dc_source`.
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from functools import cache
+
+import can
+from nmea2000 import NMEA2000Decoder, NMEA2000Field, NMEA2000Message, backend, create_encoder
+from nmea2000.consts import FieldTypes
+from nmea2000.input_formats import N2KFormat
+
+from canbus import dc_source
+from canbus.fast_packet import FastPacketAssembler, fragment
+
+SUPPORTED_PGNS: tuple[int, ...] = (
+    126992, 127173, 127245, 127508, 128259, 128267, 129025, 129026, 129029, 129539, 130306, 130310, 130311,
+)
+
+# Firmware priorities (firmware_facts 1.3) where it sends the PGN; NMEA 2000 defaults for the rest.
+DEFAULT_PRIORITY: dict[int, int] = {
+    126992: 3, 127173: dc_source.DEFAULT_PRIORITY, 127245: 2, 127508: 3, 128259: 3, 128267: 3,
+    129025: 2, 129026: 2, 129029: 3, 129539: 2, 130306: 2, 130310: 5, 130311: 2,
+}
+
+BROADCAST = 255
+_RAW_CODE_TYPES = {FieldTypes.LOOKUP, FieldTypes.INDIRECT_LOOKUP, FieldTypes.BITLOOKUP,
+                   FieldTypes.DYNAMIC_FIELD_KEY, FieldTypes.TIME, FieldTypes.DATE}
+_RAW_CODE_FIELD_TYPES = {"LOOKUP", "INDIRECT_LOOKUP", "BITLOOKUP", "DYNAMIC_FIELD_KEY"}
+_SKIPPED_TYPES = {FieldTypes.RESERVED, FieldTypes.SPARE}
+
+
+class N2kEncodeError(ValueError):
+    """Fields that cannot be sent as the requested PGN (unknown PGN or field, value out of range)."""
+
+
+@cache
+def _definition(pgn: int):
+    variants = backend.DATABASE.pgn_variants(pgn)
+    if not variants:
+        raise N2kEncodeError(f"PGN {pgn} is not in the canboat database")
+    return variants[0]
+
+
+def field_ids(pgn: int) -> list[str]:
+    """The data field ids of `pgn` (reserved fields excluded)."""
+    if pgn == dc_source.PGN:
+        return list(dc_source.FIELDS)
+    return [f.id for f in _definition(pgn).fields if f.field_type not in ("RESERVED", "SPARE")]
+
+
+def pgn_name(pgn: int) -> str:
+    """canboat's id of the PGN (e.g. 129025 -> "positionRapidUpdate")."""
+    return dc_source.NAME if pgn == dc_source.PGN else _definition(pgn).id
+
+
+def can_id(priority: int, pgn: int, source: int, destination: int = BROADCAST) -> int:
+    """29-bit identifier (ISO 11783): PDU1 PGNs (PF < 240) carry the destination in the PS byte."""
+    if (pgn >> 8) & 0xFF < 240:
+        pgn = (pgn & 0x3FF00) | (destination & 0xFF)
+    return (priority & 0x7) << 26 | pgn << 8 | (source & 0xFF)
+
+
+def _is_missing(value: object) -> bool:
+    return value is None or (isinstance(value, float) and math.isnan(value))
+
+
+def _check_header(pgn: int, source: int, priority: int, destination: int) -> None:
+    if not 0 <= source <= 253:
+        raise N2kEncodeError(f"source address {source} is outside 0..253")
+    if not 0 <= priority <= 7:
+        raise N2kEncodeError(f"priority {priority} is outside 0..7")
+    if not 0 <= destination <= 255:
+        raise N2kEncodeError(f"destination {destination} is outside 0..255")
+    if pgn not in SUPPORTED_PGNS:
+        raise N2kEncodeError(f"PGN {pgn} is not one SeaSlug uses {SUPPORTED_PGNS}")
+
+
+_encoder = create_encoder(N2KFormat.PYTHON_CAN, units="si")
+_dc_source_sequence = 0
+
+
+def encode_pgn(
+    pgn: int,
+    fields: dict[str, float | int | str | None],
+    source: int,
+    priority: int | None = None,
+    destination: int = BROADCAST,
+) -> list[can.Message]:
+    """Encode one PGN into its CAN frames (one, or several for a fast packet)."""
+    priority = DEFAULT_PRIORITY.get(pgn, 6) if priority is None else priority
+    _check_header(pgn, source, priority, destination)
+    unknown = sorted(set(fields) - set(field_ids(pgn)))
+    if unknown:
+        raise N2kEncodeError(f"PGN {pgn} has no fields {unknown}; known: {field_ids(pgn)}")
+    if pgn == dc_source.PGN:
+        return _encode_dc_source(fields, source, priority, destination)
+    types = {f.id: f.field_type for f in _definition(pgn).fields}
+    message_fields = []
+    for field_id, value in fields.items():
+        if _is_missing(value):
+            continue  # canboat writes "not available"
+        if types[field_id] in _RAW_CODE_FIELD_TYPES and isinstance(value, int):
+            message_fields.append(NMEA2000Field(id=field_id, raw_value=value))
+        else:
+            message_fields.append(NMEA2000Field(id=field_id, value=value))
+    message = NMEA2000Message(PGN=pgn, id=pgn_name(pgn), priority=priority, source=source,
+                              destination=destination, fields=message_fields)
+    try:
+        return _encoder.encode(message)
+    except (ValueError, TypeError) as exc:
+        raise N2kEncodeError(f"PGN {pgn}: {exc}") from exc
+
+
+def _encode_dc_source(fields, source: int, priority: int, destination: int) -> list[can.Message]:
+    global _dc_source_sequence
+    try:
+        payload = dc_source.encode_payload(fields)
+    except dc_source.DcSourceError as exc:
+        raise N2kEncodeError(str(exc)) from exc
+    frames = fragment(payload, _dc_source_sequence)
+    _dc_source_sequence = (_dc_source_sequence + 1) % 8
+    arbitration_id = can_id(priority, pgn=dc_source.PGN, source=source, destination=destination)
+    return [can.Message(arbitration_id=arbitration_id, is_extended_id=True, data=data) for data in frames]
+
+
+@dataclass(frozen=True)
+class DecodedPgn:
+    """One complete PGN: header fields and `fields` (SI values, raw lookup codes, None = not available)."""
+
+    pgn: int
+    name: str
+    source: int
+    priority: int
+    destination: int
+    fields: dict[str, float | int | None] = field(default_factory=dict)
+
+
+def _plain_fields(message: NMEA2000Message) -> dict[str, float | int | None]:
+    plain: dict[str, float | int | None] = {}
+    for f in message.fields:
+        if f.type in _SKIPPED_TYPES:
+            continue
+        plain[f.id] = f.raw_value if f.type in _RAW_CODE_TYPES else f.value
+    return plain
+
+
+class N2kReceiver:
+    """Turns received 29-bit frames into complete PGNs; stateful because of fast packets.
+
+    `feed` returns None while a fast packet is incomplete and for any frame it refuses; after each call
+    `last_rejection` names why the frame (or a packet it completed or broke) was refused, else None.
+    """
+
+    def __init__(self, pgns: Iterable[int] = SUPPORTED_PGNS) -> None:
+        self.pgns = frozenset(pgns)
+        self._assembler = FastPacketAssembler()
+        self.last_rejection: str | None = None
+
+    def feed(self, msg: can.Message) -> DecodedPgn | None:
+        self.last_rejection = None
+        if not msg.is_extended_id:
+            return self._reject("not_extended_id")
+        pgn, source, destination, priority = NMEA2000Decoder.extract_header(msg.arbitration_id)
+        if pgn not in self.pgns:
+            return self._reject("unsupported_pgn")
+        data = bytes(msg.data)
+        if pgn == dc_source.PGN or backend.is_fast_pgn(pgn):
+            result = self._assembler.push(pgn, source, data)
+            self.last_rejection = result.rejection
+            if result.payload is None:
+                return None
+            payload = result.payload
+        elif len(data) != 8:
+            return self._reject("wrong_dlc")
+        else:
+            payload = data
+        fields = self._decode_payload(pgn, payload, source, destination, priority)
+        if fields is None:
+            return self._reject("undecodable_payload")
+        return DecodedPgn(pgn=pgn, name=pgn_name(pgn), source=source, priority=priority,
+                          destination=destination, fields=fields)
+
+    def _reject(self, reason: str) -> None:
+        self.last_rejection = reason
+        return None
+
+    @staticmethod
+    def _decode_payload(pgn, payload, source, destination, priority):
+        if pgn == dc_source.PGN:
+            try:
+                return dc_source.decode_payload(payload)
+            except dc_source.DcSourceError:
+                return None
+        message = backend.decode(pgn, payload, source, destination, priority, "si")
+        return None if message is None else _plain_fields(message)
