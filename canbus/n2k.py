@@ -116,9 +116,12 @@ def encode_pgn(
     message = NMEA2000Message(PGN=pgn, id=pgn_name(pgn), priority=priority, source=source,
                               destination=destination, fields=message_fields)
     try:
-        return _encoder.encode(message)
+        frames = _encoder.encode(message)
     except (ValueError, TypeError) as exc:
         raise N2kEncodeError(f"PGN {pgn}: {exc}") from exc
+    for frame in frames:
+        frame.timestamp = 0.0  # like encode_custom: the sender (or lockstep caller) stamps frames, not the codec
+    return frames
 
 
 def _encode_dc_source(fields, source: int, priority: int, destination: int) -> list[can.Message]:
