@@ -71,6 +71,7 @@ class _Client:
 @dataclass
 class HubStats:
     clients: int = 0
+    joined: int = 0  # clients that receive frames
     frames_in: int = 0
     frames_out: int = 0
     refused: Counter = field(default_factory=Counter)
@@ -88,7 +89,7 @@ class CanHub:
         peer = "%s:%s" % writer.get_extra_info("peername")[:2]
         client = _Client(writer=writer, peer=peer)
         self._clients.add(client)
-        self.stats.clients = len(self._clients)
+        self._count_clients()
         join_timer = None
         try:
             await self._write_now(writer, b"< hi >")
@@ -100,7 +101,8 @@ class CanHub:
                 if command is None:
                     return
                 if command.startswith("send "):
-                    self._join(client)
+                    if not client.joined:
+                        self._join(client)
                     await self._forward(client, command)
                 elif command == "echo":
                     writer.write(b"< echo >")
@@ -112,7 +114,7 @@ class CanHub:
             if join_timer is not None:
                 join_timer.cancel()
             self._clients.discard(client)
-            self.stats.clients = len(self._clients)
+            self._count_clients()
             writer.close()
             with contextlib.suppress(ConnectionError, OSError):
                 await writer.wait_closed()
@@ -165,6 +167,11 @@ class CanHub:
 
     def _join(self, client: _Client) -> None:
         client.joined = True
+        self._count_clients()
+
+    def _count_clients(self) -> None:
+        self.stats.clients = len(self._clients)
+        self.stats.joined = sum(c.joined for c in self._clients)
 
     def disconnect_all(self) -> None:
         """Drop every client connection (their handlers then finish)."""
@@ -193,6 +200,7 @@ class CanHub:
             except (TimeoutError, ConnectionError):
                 log.warning("CAN hub dropped %s: not reading", client.peer)
                 self._clients.discard(client)
+                self._count_clients()
                 client.writer.transport.abort()
 
 
