@@ -12,6 +12,15 @@ import can
 from seaslug.config import Config
 
 
+# python-can's socketcand client logs a WARNING for every TCP read that ends mid-frame, which is normal
+# at high frame rates; only that message is dropped, its other warnings (bad data) stay visible.
+_SOCKETCAND_LOGGER = "can.interfaces.socketcand.socketcand"
+
+
+def _not_incomplete_message(record: logging.LogRecord) -> bool:
+    return not record.getMessage().startswith("Got incomplete message")
+
+
 class CanBusUnavailable(OSError):
     """The configured CAN interface could not be opened; the message says which and why."""
 
@@ -19,14 +28,15 @@ class CanBusUnavailable(OSError):
 def open_bus(interface: str, channel: str, **kwargs) -> can.BusABC:
     """`can.Bus(interface=..., channel=..., **kwargs)` with a clear error when it cannot be opened.
 
-    For `socketcand`, pass host= and port=; the client's per-TCP-chunk "incomplete message" warnings
-    are silenced, since partial reads are normal at high frame rates.
+    For `socketcand`, pass host= and port=.
     """
     if interface == "socketcand":
         missing = {"host", "port"} - set(kwargs)
         if missing:
             raise CanBusUnavailable(f"socketcand needs {sorted(missing)}")
-        logging.getLogger("can.socketcand").setLevel(logging.ERROR)
+        socketcand_log = logging.getLogger(_SOCKETCAND_LOGGER)
+        if _not_incomplete_message not in socketcand_log.filters:
+            socketcand_log.addFilter(_not_incomplete_message)
     try:
         return can.Bus(interface=interface, channel=channel, **kwargs)
     except (can.CanError, OSError, ValueError, ImportError) as exc:

@@ -156,10 +156,16 @@ class CanHub:
                 return None
             except asyncio.LimitOverrunError:
                 return None
-            text = chunk.decode("ascii", errors="replace").strip()
-            if text.startswith("<") and len(text) <= MAX_COMMAND_BYTES:
-                return text[1:-1].strip()
-            self._refuse(client, "garbage", text[:40])
+            text = chunk.decode("ascii", errors="replace")
+            start = text.rfind("<")
+            if start > 0 and text[:start].strip():
+                self._refuse(client, "garbage", text[:min(start, 40)])
+            if start >= 0 and len(text) - start <= MAX_COMMAND_BYTES:
+                return text[start + 1:-1].strip()
+            if start < 0:
+                self._refuse(client, "garbage", text[:40])
+            else:
+                self._refuse(client, "oversized_command", text[start:start + 40])
 
     def _refuse(self, client: _Client, reason: str, command: str) -> None:
         self.stats.refused[reason] += 1

@@ -1,4 +1,5 @@
 """The socketcand-protocol hub joins python-can `socketcand` clients in separate processes."""
+import logging
 import multiprocessing
 import queue
 import signal
@@ -102,10 +103,10 @@ def test_malformed_commands_are_refused_and_counted():
                      b"< send 800 1 01 >"  # 11-bit id out of range
                      b"< send 1FFFFFFFF 0 >"  # 29-bit id out of range
                      b"garbage>"
-                     b"< bcmmode >"
+                     b"noise< bcmmode >"
                      b"< send 123 1 AB >")
         wait_until(lambda: hub.stats.frames_in == 1)  # only the last, valid frame
-        assert dict(hub.stats.refused) == {"malformed_send": 3, "garbage": 1, "unsupported_command": 1}
+        assert dict(hub.stats.refused) == {"malformed_send": 3, "garbage": 2, "unsupported_command": 1}
         sock.close()
 
 
@@ -160,3 +161,13 @@ def test_can_hub_command_serves_until_sigterm_and_exits_zero():
         if hub.poll() is None:
             hub.kill()
             hub.wait()
+
+
+def test_only_the_socketcand_partial_read_warning_is_silenced(caplog):
+    with HubThread() as hub:
+        open_bus("socketcand", "can0", host=hub.host, port=hub.port).shutdown()
+    client_log = logging.getLogger("can.interfaces.socketcand.socketcand")
+    with caplog.at_level(logging.WARNING):
+        client_log.warning("Got incomplete message => waiting for more data")
+        client_log.warning("Bad data: No opening < found => discarding entire buffer 'x'")
+    assert [r.getMessage()[:8] for r in caplog.records] == ["Bad data"]
