@@ -1,0 +1,210 @@
+"""`MavlinkLink`: MAVLink messages in and out over any set of endpoints.
+
+    link = MavlinkLink(["udpout:127.0.0.1:14550", "serial:/dev/ttyUSB0:57600"], system_id=1, component_id=1)
+    async with link:
+        received = await link.recv()              # Received(message, peer)
+        link.send(ack)                            # routed by target_system/component, else to everyone
+        link.send(status, peer=received.peer)     # to one peer
+
+Every endpoint peer gets its own pymavlink parser, so garbage on one link cannot corrupt another;
+bad bytes, bad CRCs and refused signatures are counted in `link.stats[url]`, never raised.
+"""
+from __future__ import annotations
+
+import asyncio
+import logging
+import struct
+import time
+from dataclasses import dataclass
+from typing import Callable, Iterable
+
+import mavlink_dialect
+
+from .endpoints import Endpoint, open_endpoint_url
+from .routing import GcsRegistry, Peer, RoutingTable
+
+log = logging.getLogger(__name__)
+mav = mavlink_dialect.mavlink()
+
+SIGNING_EPOCH_UNIX_S = 1420070400  # MAVLink 2 signing timestamps count 10 us from 2015-01-01 UTC
+SIGNATURE_REFUSED = "Invalid signature"  # pymavlink's reason for a refused signature or replay
+
+
+@dataclass
+class LinkStats:
+    messages_in: int = 0
+    bad_data: int = 0            # bad prefix, bad CRC, malformed header or payload
+    signature_refused: int = 0   # unsigned, wrongly signed or replayed while signing is on
+    unknown_messages: int = 0    # valid frames of message ids outside the dialect (still delivered)
+    dropped_in: int = 0          # delivered messages dropped because the consumer fell behind
+    messages_out: int = 0
+
+
+@dataclass(frozen=True)
+class Received:
+    message: object   # a pymavlink MAVLink_message of the SeaSlug dialect
+    peer: Peer
+
+
+def signing_key_from_hex(text: str) -> bytes | None:
+    """Config `signing_key` (hex of 32 bytes, empty = off) -> key bytes or None. ValueError if malformed."""
+    text = text.strip()
+    if not text:
+        return None
+    try:
+        key = bytes.fromhex(text)
+    except ValueError:
+        raise ValueError("signing_key must be hexadecimal") from None
+    if len(key) != 32:
+        raise ValueError(f"signing_key must be 32 bytes (64 hex digits), got {len(key)} bytes")
+    return key
+
+
+def _allow_unsigned_radio_status(_parser, message_id: int) -> bool:
+    # Radios inject RADIO_STATUS themselves and cannot sign it (MAVLink signing guide).
+    return message_id == mav.MAVLINK_MSG_ID_RADIO_STATUS
+
+
+class MavlinkLink:
+    def __init__(self, endpoints: Iterable[Endpoint | str], *, system_id: int = 1, component_id: int = 1,
+                 signing_key: bytes | None = None, signing_link_id: int = 0,
+                 clock: Callable[[], float] = time.monotonic, wall_clock: Callable[[], float] = time.time,
+                 gcs_timeout_s: float = 5.0, receive_queue: int = 1000) -> None:
+        self.endpoints = [e if isinstance(e, Endpoint) else open_endpoint_url(e) for e in endpoints]
+        if len({e.url for e in self.endpoints}) != len(self.endpoints):
+            raise ValueError("the same endpoint URL is given twice")
+        self.clock = clock
+        self.stats = {e.url: LinkStats() for e in self.endpoints}
+        self.routing = RoutingTable()
+        self.gcs = GcsRegistry(gcs_timeout_s)
+        self.radio_status: dict[str, object] = {}  # latest RADIO_STATUS per endpoint URL
+        self._by_url = {e.url: e for e in self.endpoints}
+        self._parsers: dict[Peer, object] = {}
+        self._queue: asyncio.Queue[Received] = asyncio.Queue(maxsize=receive_queue)
+        self._sender = mav.MAVLink(None, srcSystem=system_id, srcComponent=component_id)
+        self._signing = None
+        if signing_key is not None:
+            if len(signing_key) != 32:
+                raise ValueError("a MAVLink 2 signing key is 32 bytes")
+            signing = self._sender.signing
+            signing.secret_key = bytes(signing_key)
+            signing.link_id = signing_link_id
+            signing.sign_outgoing = True
+            signing.allow_unsigned_callback = _allow_unsigned_radio_status
+            signing.timestamp = int((wall_clock() - SIGNING_EPOCH_UNIX_S) * 1e5)
+            self._signing = signing  # shared by every parser, so a replay on another peer is caught too
+
+    async def open(self) -> None:
+        for endpoint in self.endpoints:
+            await endpoint.open(self._deliverer(endpoint))
+
+    async def close(self) -> None:
+        for endpoint in self.endpoints:
+            await endpoint.close()
+
+    async def __aenter__(self) -> "MavlinkLink":
+        await self.open()
+        return self
+
+    async def __aexit__(self, *exc) -> None:
+        await self.close()
+
+    async def recv(self) -> Received:
+        return await self._queue.get()
+
+    def __aiter__(self):
+        return self
+
+    async def __anext__(self) -> Received:
+        return await self.recv()
+
+    def send(self, message, peer: Peer | None = None) -> bytes:
+        """Pack `message` as this system and send it; returns the wire bytes.
+
+        Without `peer`, a message with a known target_system goes only to where that system was
+        last heard (the ground station that commanded gets the ACK); anything else goes everywhere.
+        """
+        wire = bytes(message.pack(self._sender))
+        if peer is None:
+            peer = self.routing.peer_for(getattr(message, "target_system", 0),
+                                         getattr(message, "target_component", 0))
+        self._dispatch(wire, peer)
+        return wire
+
+    def forward(self, received: Received) -> None:
+        """Pass a received message on unchanged (same sysid, seq, signature): to its target if known,
+        else to every peer except the one it came from."""
+        message = received.message
+        target = self.routing.peer_for(getattr(message, "target_system", 0),
+                                       getattr(message, "target_component", 0))
+        if target == received.peer:
+            return
+        self._dispatch(bytes(message.get_msgbuf()), target, exclude=received.peer)
+
+    def _dispatch(self, wire: bytes, peer: Peer | None, exclude: Peer | None = None) -> None:
+        if peer is not None:
+            self._by_url[peer.endpoint].send(wire, peer.address)
+            self.stats[peer.endpoint].messages_out += 1
+            return
+        for endpoint in self.endpoints:
+            if exclude is not None and exclude.endpoint == endpoint.url:
+                others = [a for a in endpoint.peers() if a != exclude.address]
+                for address in others:
+                    endpoint.send(wire, address)
+                if others:
+                    self.stats[endpoint.url].messages_out += 1
+                continue
+            endpoint.send(wire)
+            self.stats[endpoint.url].messages_out += 1
+
+    def _new_parser(self):
+        parser = mav.MAVLink(None)
+        parser.robust_parsing = True  # bad bytes come back as BAD_DATA instead of exceptions
+        if self._signing is not None:
+            parser.signing = self._signing
+        return parser
+
+    def _deliverer(self, endpoint: Endpoint):
+        def deliver(data: bytes, address) -> None:
+            self._parse(endpoint.url, Peer(endpoint.url, address), data, endpoint.datagrams)
+        return deliver
+
+    def _parse(self, url: str, peer: Peer, data: bytes, datagrams: bool) -> None:
+        stats = self.stats[url]
+        parser = self._parsers.get(peer)
+        if parser is None:
+            parser = self._parsers[peer] = self._new_parser()
+        try:
+            messages = parser.parse_buffer(data) or []
+        except (mav.MAVError, struct.error, ValueError, IndexError) as exc:
+            # robust_parsing covers framing; a payload pymavlink cannot unpack still lands here
+            log.info("%s: unparseable bytes from %s: %s", url, peer.address, exc)
+            stats.bad_data += 1
+            self._parsers[peer] = self._new_parser()
+            return
+        for message in messages:
+            if message.get_type() == "BAD_DATA":
+                if message.reason == SIGNATURE_REFUSED:
+                    stats.signature_refused += 1
+                else:
+                    stats.bad_data += 1
+                continue
+            self._accept(stats, message, peer)
+        if datagrams and parser.buf_len() > 0:
+            # a datagram ended mid-frame: its tail must not glue onto the next datagram
+            stats.bad_data += 1
+            self._parsers[peer] = self._new_parser()
+
+    def _accept(self, stats: LinkStats, message, peer: Peer) -> None:
+        stats.messages_in += 1
+        if message.get_type().startswith("UNKNOWN_"):
+            stats.unknown_messages += 1  # pymavlink leaves its header unparsed: nothing to learn
+        else:
+            if message.get_msgId() == mav.MAVLINK_MSG_ID_RADIO_STATUS:
+                self.radio_status[peer.endpoint] = message
+            self.routing.learn(message.get_srcSystem(), message.get_srcComponent(), peer)
+            self.gcs.observe(message, peer, self.clock())
+        if self._queue.full():
+            self._queue.get_nowait()  # drop the oldest: the consumer wants the freshest state
+            stats.dropped_in += 1
+        self._queue.put_nowait(Received(message, peer))

@@ -1,0 +1,40 @@
+"""Helpers for link tests: pymavlink peers polled without blocking the event loop."""
+import asyncio
+
+import pytest
+
+import mavlink_dialect
+
+MAV = mavlink_dialect.mavlink()
+MAVUTIL = mavlink_dialect.mavutil()
+
+
+async def recv_type(conn, msg_type, timeout=3.0):
+    """Next message of `msg_type` on a pymavlink connection, polling so the loop keeps running."""
+    loop = asyncio.get_running_loop()
+    deadline = loop.time() + timeout
+    while loop.time() < deadline:
+        message = conn.recv_match(type=msg_type, blocking=False)
+        if message is not None:
+            return message
+        await asyncio.sleep(0.005)
+    return None
+
+
+def gcs_heartbeat(conn):
+    conn.mav.heartbeat_send(MAV.MAV_TYPE_GCS, MAV.MAV_AUTOPILOT_INVALID, 0, 0, MAV.MAV_STATE_ACTIVE)
+
+
+@pytest.fixture
+def pymavlink_peers():
+    """Factory for pymavlink connections that are closed after the test."""
+    opened = []
+
+    def connect(url, **kwargs):
+        conn = MAVUTIL.mavlink_connection(url, dialect=mavlink_dialect.DIALECT_NAME, **kwargs)
+        opened.append(conn)
+        return conn
+
+    yield connect
+    for conn in opened:
+        conn.close()
