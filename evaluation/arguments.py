@@ -1,0 +1,39 @@
+"""Command-line value parsers shared by `seaslug evaluate`, `replay` and `sweep` (argparse `type=` functions)."""
+from __future__ import annotations
+
+import argparse
+import math
+
+
+def _number(text: str, what: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{what}: {text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{what}: {text!r} is not a finite number")
+    return value
+
+
+def param_assignment(text: str) -> tuple[str, float]:
+    """NAME=VALUE, e.g. L2_TSTAR=10 (the value is checked against the parameter table later)."""
+    name, sep, value = text.partition("=")
+    name = name.strip().upper()
+    if not sep or not name:
+        raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got {text!r}")
+    return name, _number(value.strip(), name)
+
+
+def current_vector(text: str) -> tuple[float, float]:
+    """N,E in m/s, e.g. 0.2,-0.1."""
+    parts = text.split(",")
+    if len(parts) != 2:
+        raise argparse.ArgumentTypeError(f"expected N,E in m/s, got {text!r}")
+    return _number(parts[0], "current north"), _number(parts[1], "current east")
+
+
+def positive_seconds(text: str) -> float:
+    value = _number(text, "seconds")
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"seconds must be positive, got {text!r}")
+    return value
