@@ -78,7 +78,7 @@ PARAMETERS: tuple[ParamSpec, ...] = (
               "(firmware SENSOR_TIMEOUT)."),
     ParamSpec("NODE_TIMEOUT", 1.0, 0.1, 10.0, "s",
               "A node's STATUS entry is forgotten after this long (firmware NODE_TIMEOUT)."),
-    ParamSpec("STALL_TIME", 3.0, 0.5, 60.0, "s",
+    ParamSpec("STALL_TIME", 5.0, 0.5, 60.0, "s",
               "Rudder or propeller not following its command for this long counts as stalled."),
     ParamSpec("STALL_RUD_ERR", 10.0, 1.0, 45.0, "deg",
               "Rudder error above this while commanded is 'not following' for the stall check."),

@@ -1,0 +1,622 @@
+"""The autopilot's functional core: `AutopilotCore` implements `autopilot.api.VehicleCore`.
+
+One `step(t, frames)` per control period: decode the CAN frames into the sensor state, estimate
+position/velocity/yaw rate (thesis §4.2-4.3), check health, let the current mode decide the actuator
+demand (L2+ guidance in Auto and Return, §4.4), and return the actuator frames. No clock, no I/O.
+"""
+from __future__ import annotations
+
+import math
+from typing import Sequence
+
+import can
+
+from autopilot.actuators import ActuatorOutput, rudder_calibration_frame
+from autopilot.api import (
+    BatteryState, CommandResult, Event, EventKind, MissionFrame, MissionItem, Mode, ParameterTable,
+    Refusal, SubsystemHealth, VehicleSnapshot,
+)
+from autopilot.estimation.extrapolation import PositionExtrapolator
+from autopilot.estimation.gps_filter import FixVerdict, GpsFixFilter
+from autopilot.estimation.imu_filter import LowPass, euler_rates, low_pass_alpha
+from autopilot.estimation.lever_arm import antenna_offset_ne, induced_velocity_ne
+from autopilot.estimation.local_frame import LocalFrame
+from autopilot.guidance.l2plus import aim_point, lateral_acceleration
+from autopilot.guidance.rudder import rudder_command
+from autopilot.guidance.speed import SpeedController
+from autopilot.health.faults import ANY_MODE_TRIGGERS, FaultMonitor, HealthLimits
+from autopilot.mission.sequencer import Action, ActionKind, MissionSequencer
+from autopilot.mission.store import (
+    CMD_NAV_RETURN_TO_LAUNCH, CMD_NAV_WAYPOINT, DEFAULT_CAPACITY, GLOBAL_FRAMES, NO_CHANGE, SPEED_TYPE_GROUND,
+    Mission,
+)
+from autopilot.modes.behaviours import NEUTRAL, RELEASED, Demand, FaultMode, make_modes
+from autopilot.params import ParameterStore
+from autopilot.sensing.sensor_state import GNSS_MODE_2D, GNSS_MODE_3D, SUBSYSTEMS, SensorState
+from canbus.frames import BusDecoder
+
+NOMINAL_DT = 0.01
+MAX_DT = 0.1        # a longer gap (a stalled shell) is integrated as this, not extrapolated blindly
+SEVERITY_EMERGENCY, SEVERITY_CRITICAL, SEVERITY_WARNING, SEVERITY_NOTICE, SEVERITY_INFO = 0, 2, 4, 5, 6
+
+
+class _Gains:
+    """The parameters the step uses, copied into attributes whenever the table changes (speed)."""
+
+    def __init__(self, params: ParameterTable) -> None:
+        g = params.get
+        self.wheelbase = g("WHEELBASE")
+        self.lever_arm = g("LEVER_ARM_EN") >= 0.5
+        self.gps_x, self.gps_y = g("GPS_OFFSET_X"), g("GPS_OFFSET_Y")
+        self.imu_cutoff = g("IMU_LPF_HZ")
+        self.t_star, self.m_star = g("L2_TSTAR"), g("L2_MSTAR")
+        self.tan_intercept = math.tan(math.radians(g("L2_INTERCEPT")))
+        self.k_yaw_rate = g("YAW_RATE_K")
+        self.max_rudder = math.radians(g("RUDDER_MAX"))
+        self.init_point = g("INIT_POINT_DIST")
+        self.switch_dist = g("WP_SWITCH_DIST")
+        self.loop = g("MIS_END_ACTION") >= 0.5
+        self.mission_throttle = g("MIS_THROTTLE")
+        self.spd_kp, self.spd_ki, self.spd_ff, self.spd_max = g("SPD_KP"), g("SPD_KI"), g("SPD_FF"), g("SPD_MAX")
+        self.man_timeout = g("MAN_TIMEOUT")
+        self.limits = HealthLimits(
+            sensor_timeout=g("SENSOR_TIMEOUT"), node_timeout=g("NODE_TIMEOUT"),
+            gps_bad_timeout=g("GPS_BAD_TIMEOUT"), gcs_timeout=g("GCS_TIMEOUT"), stall_time=g("STALL_TIME"),
+            stall_rudder_error=math.radians(g("STALL_RUD_ERR")), stall_prop_rpm=g("STALL_PROP_RPM"))
+        self.startup_fixes = int(g("GPS_STARTUP_FIX"))
+        self.slew_limit = g("GPS_SLEW_LIMIT")
+
+
+class AutopilotCore:
+    """SeaSlug onboard brain as a plain object stepped with explicit time."""
+
+    def __init__(self, params: ParameterTable | None = None, *, mission_capacity: int = DEFAULT_CAPACITY) -> None:
+        self.params: ParameterTable = params if params is not None else ParameterStore()
+        self._gains_revision = None
+        self._refresh_gains()
+        self.mission = Mission(mission_capacity, min_spacing=lambda: self.params.get("WP_SWITCH_DIST"),
+                               guard=self._mission_change_guard, max_speed=lambda: self.params.get("SPD_MAX"))
+        self.decoder = BusDecoder()
+        self.sensors = SensorState()
+        self.gps_filter = GpsFixFilter(self._g.startup_fixes, self._g.slew_limit)
+        self.extrapolator = PositionExtrapolator()
+        self.yaw_rate_filter = LowPass()
+        self.speed_controller = SpeedController()
+        self.faults = FaultMonitor()
+        self.sequencer = MissionSequencer()
+        self.output = ActuatorOutput()
+        self.modes = make_modes()
+        self.mode = self.modes[Mode.MANUAL]
+        self.events: list[Event] = []
+        self.t = 0.0
+        self._started = False
+        # estimation
+        self.frame: LocalFrame | None = None
+        self.fix_lat = self.fix_lon = math.nan
+        self.last_fix_t = 0.0           # counts "GPS bad" from boot until the first fix
+        self.north = self.east = math.nan
+        self.v_north = self.v_east = 0.0
+        self.ground_speed = 0.0
+        self.course = math.nan
+        self.yaw_rate = 0.0
+        self.position_fix = False
+        self.home: tuple[float, float] | None = None
+        # inputs from the ground station
+        self.gcs_last_t = 0.0
+        self.manual_rudder = self.manual_throttle = 0.0
+        self.manual_t = -math.inf
+        self.estop_latched = False
+        self.armed = True
+        # guidance outputs
+        self.aim = (math.nan, math.nan)
+        self.crosstrack = math.nan
+        self.distance_to_wp = math.nan
+        self.target_bearing = math.nan
+        self.a_cmd = 0.0
+        self.rudder_cmd: float | None = None
+        self.throttle_cmd: float | None = None
+        self.speed_setpoint = math.nan
+        self.speed_over_ground = False
+        self.mission_throttle_override = math.nan
+        self.return_leg: tuple[float, float, float, float] | None = None
+        self.goto_target: tuple[float, float] | None = None
+        self.goto_origin = (math.nan, math.nan)
+        self.next_start_seq = 0
+        # health
+        self.active_triggers: frozenset[str] = frozenset()
+        self.fault_reasons: tuple[str, ...] = ()
+        self.rc_override = False
+        self._pending: list[can.Message] = []
+        self._yaw_rate_raw: float | None = None
+
+    # ------------------------------------------------------------------ the step
+    def step(self, t: float, frames: Sequence[can.Message]) -> list[can.Message]:
+        dt = t - self.t if self._started else NOMINAL_DT
+        dt = MAX_DT if dt > MAX_DT else (0.0 if dt < 0.0 else dt)
+        self.t, self._started = t, True
+        self._refresh_gains()
+        sensors, decode = self.sensors, self.decoder.decode
+        for msg in frames:
+            decoded = decode(msg)
+            if decoded is not None:
+                sensors.apply(t, decoded)
+        self._estimate(t, dt)
+        self._check_health(t)
+        self._check_rc_override(t)
+        demand = self.mode.update(self, t)
+        if not self.armed and self.mode.mode is not Mode.FAULT:
+            demand = NEUTRAL
+        self.rudder_cmd, self.throttle_cmd = demand.rudder, demand.throttle
+        out, self._pending = self._pending, []
+        if not self.rc_override:
+            self.output.frames(t, demand.rudder, demand.throttle, out)
+        return out
+
+    def _refresh_gains(self) -> None:
+        revision = getattr(self.params, "revision", None)
+        if revision is None or revision != self._gains_revision:
+            self._g = _Gains(self.params)
+            self._gains_revision = revision
+
+    # ------------------------------------------------------------------ estimation (thesis §4.2-4.3)
+    def _estimate(self, t: float, dt: float) -> None:
+        s, g = self.sensors, self._g
+        if s.imu_rates_new:
+            s.imu_rates_new = False
+            roll = s.roll if s.roll == s.roll else 0.0
+            pitch = s.pitch if s.pitch == s.pitch else 0.0
+            self._yaw_rate_raw = euler_rates(s.rate_x, s.rate_y, s.rate_z, roll, pitch)[2]
+        if self._yaw_rate_raw is not None and dt > 0.0:
+            self.yaw_rate = self.yaw_rate_filter.update(self._yaw_rate_raw, low_pass_alpha(g.imu_cutoff, dt))
+        if s.gps_fix_new:
+            s.gps_fix_new = False
+            self._offer_fix(t, s.lat_deg, s.lon_deg, s.gnss_mode == GNSS_MODE_3D)
+        if s.sog_mps == s.sog_mps:
+            vn, ve = s.sog_mps * math.cos(s.cog_rad), s.sog_mps * math.sin(s.cog_rad)
+        else:
+            vn = ve = 0.0
+        heading = s.yaw if s.yaw == s.yaw else 0.0
+        if g.lever_arm:
+            dvn, dve = induced_velocity_ne(heading, self.yaw_rate, g.gps_x, g.gps_y)
+            vn, ve = vn - dvn, ve - dve
+        self.v_north, self.v_east = vn, ve
+        self.ground_speed = math.hypot(vn, ve)
+        self.course = math.atan2(ve, vn) if self.ground_speed > 0.0 else math.nan
+        if self.frame is None:
+            return
+        self.extrapolator.advance(dt, vn, ve)
+        north, east = self.extrapolator.north, self.extrapolator.east
+        if g.lever_arm:
+            dn, de = antenna_offset_ne(heading, g.gps_x, g.gps_y)
+            north, east = north - dn, east - de
+        self.north, self.east = north, east
+        self.position_fix = self.gps_filter.ready and s.gnss_mode in (GNSS_MODE_2D, GNSS_MODE_3D)
+
+    def _offer_fix(self, t: float, lat: float, lon: float, fix_3d: bool) -> None:
+        verdict = self.gps_filter.offer(t, lat, lon, fix_3d)
+        if verdict is not FixVerdict.ACCEPTED:
+            if verdict is FixVerdict.SLEW or verdict is FixVerdict.ZERO:
+                self._event(t, EventKind.INFO, f"GPS fix {lat:.7f}, {lon:.7f} discarded ({verdict.value})",
+                            SEVERITY_INFO, verdict=verdict.value)
+            return
+        if self.frame is None:
+            self.frame = LocalFrame(lat, lon)
+            if self.home is None:
+                self.home = (lat, lon)
+                self._event(t, EventKind.INFO, f"Home set to {lat:.7f}, {lon:.7f}", SEVERITY_INFO)
+        self.fix_lat, self.fix_lon, self.last_fix_t = lat, lon, t
+        self.extrapolator.reset(*self.frame.to_local(lat, lon))
+
+    def _reorigin(self, lat0: float, lon0: float) -> None:
+        """Fix the local frame at a new reference (per mission), keeping the boat where it is."""
+        assert self.frame is not None
+        drift_n = self.extrapolator.north - self.extrapolator.fix_north
+        drift_e = self.extrapolator.east - self.extrapolator.fix_east
+        self.frame = LocalFrame(lat0, lon0)
+        self.extrapolator.reset(*self.frame.to_local(self.fix_lat, self.fix_lon))
+        self.extrapolator.advance(1.0, drift_n, drift_e)
+        g, heading = self._g, self.sensors.yaw if self.sensors.yaw == self.sensors.yaw else 0.0
+        self.north, self.east = self.extrapolator.north, self.extrapolator.east
+        if g.lever_arm:
+            dn, de = antenna_offset_ne(heading, g.gps_x, g.gps_y)
+            self.north, self.east = self.north - dn, self.east - de
+
+    # ------------------------------------------------------------------ health, faults, RC override
+    def _check_health(self, t: float) -> None:
+        triggers = self.faults.triggers(t, self.sensors, self._g.limits, self.last_fix_t, self.gcs_last_t,
+                                        self.estop_latched, self.rudder_cmd, self.throttle_cmd)
+        if triggers != self.active_triggers:
+            for name in sorted(triggers - self.active_triggers):
+                self._event(t, EventKind.FAULT_TRIGGERED, f"Fault trigger: {name}", SEVERITY_CRITICAL, trigger=name)
+            for name in sorted(self.active_triggers - triggers):
+                self._event(t, EventKind.FAULT_CLEARED, f"Fault cleared: {name}", SEVERITY_NOTICE, trigger=name)
+            self.active_triggers = triggers
+        if self.mode.mode is Mode.FAULT or not triggers:
+            return
+        causes = triggers if self.mode.is_autopilot_mode else triggers & ANY_MODE_TRIGGERS
+        if causes:
+            self.fault_reasons = tuple(sorted(causes))
+            self._switch_mode(t, Mode.FAULT, f"Fault: {', '.join(self.fault_reasons)}", SEVERITY_EMERGENCY)
+
+    def _check_rc_override(self, t: float) -> None:
+        manual = self.sensors.rc_manual(t, self._g.limits.node_timeout)
+        if manual == self.rc_override:
+            return
+        self.rc_override = manual
+        if manual:
+            text = "RC override: the RC transmitter drives the actuators"
+        else:
+            text = "RC released: the autopilot drives the actuators again"
+            self.output.forget()  # resend our orders at once (firmware_facts §3.5)
+        self._event(t, EventKind.RC_OVERRIDE, text, SEVERITY_WARNING, active=manual)
+
+    # ------------------------------------------------------------------ what modes call (modes.Vehicle)
+    def manual_demand(self, t: float) -> Demand:
+        if t - self.manual_t > self._g.man_timeout:
+            return NEUTRAL
+        return Demand(self.manual_rudder * self._g.max_rudder, self.manual_throttle)
+
+    def measured_rudder(self) -> float:
+        return self.sensors.rudder_angle_rad
+
+    def auto_readiness(self, t: float) -> str:
+        missing = self.faults.core_missing(self.sensors, t, self._g.limits.sensor_timeout)
+        if missing:
+            return f"core subsystems not ready: {', '.join(missing)}"
+        if not self.position_fix:
+            return "no GPS position fix yet"
+        if self.active_triggers:
+            return f"fault triggers active: {', '.join(sorted(self.active_triggers))}"
+        if not self.armed:
+            return "actuators are disabled (disarmed)"
+        return ""
+
+    def begin_mission(self, t: float) -> str:
+        if self.goto_target is not None:
+            return ""
+        if self.sequencer.active:
+            return ""
+        first, self.next_start_seq = self.next_start_seq, 0
+        return self._start_sequence(t, first)
+
+    def follow_mission(self, t: float) -> Demand:
+        if self.goto_target is not None:
+            return self._follow_goto(t)
+        if not self.sequencer.active:
+            return NEUTRAL
+        wp0_n, wp0_e, wp1_n, wp1_e = self.sequencer.leg()
+        demand = self._steer(wp0_n, wp0_e, wp1_n, wp1_e)
+        actions = self.sequencer.update(self.north, self.east, self._g.switch_dist, self._g.loop)
+        if actions:
+            self._apply_actions(t, actions)
+        return demand
+
+    def begin_return(self, t: float) -> str:
+        if self.home is None or self.frame is None:
+            return "no home position"
+        home_n, home_e = self.frame.to_local(*self.home)
+        self.return_leg = (self.north, self.east, home_n, home_e)
+        self._event(t, EventKind.INFO, "Returning home", SEVERITY_NOTICE)
+        return ""
+
+    def follow_return(self, t: float) -> Demand:
+        if self.return_leg is None:
+            return NEUTRAL
+        wp0_n, wp0_e, home_n, home_e = self.return_leg
+        if math.hypot(home_n - wp0_n, home_e - wp0_e) < self._g.switch_dist or \
+                math.hypot(home_n - self.north, home_e - self.east) <= self._g.switch_dist:
+            self._switch_mode(t, Mode.HOLD, "Home reached; holding", SEVERITY_NOTICE)
+            return NEUTRAL
+        return self._steer(wp0_n, wp0_e, home_n, home_e)
+
+    def _follow_goto(self, t: float) -> Demand:
+        target_n, target_e = self.goto_target
+        if math.hypot(target_n - self.north, target_e - self.east) <= self._g.switch_dist:
+            self.goto_target = None
+            self._switch_mode(t, Mode.HOLD, "Reposition point reached; holding", SEVERITY_NOTICE)
+            return NEUTRAL
+        return self._steer(self.goto_origin[0], self.goto_origin[1], target_n, target_e)
+
+    # ------------------------------------------------------------------ guidance (thesis §4.4)
+    def _steer(self, wp0_n: float, wp0_e: float, wp1_n: float, wp1_e: float) -> Demand:
+        g = self._g
+        if not self.position_fix:
+            self.a_cmd = 0.0
+            return Demand(0.0, self._throttle())
+        if math.hypot(wp1_n - wp0_n, wp1_e - wp0_e) < 1e-6:
+            wp0_n, wp0_e = self.north, self.east  # degenerate leg: head straight for the target
+            if math.hypot(wp1_n - wp0_n, wp1_e - wp0_e) < 1e-6:
+                return Demand(0.0, self._throttle())
+        aim = aim_point(self.north, self.east, wp0_n, wp0_e, wp1_n, wp1_e,
+                        self.ground_speed, g.t_star, g.m_star, g.tan_intercept)
+        self.aim = (aim.north, aim.east)
+        self.crosstrack = aim.crosstrack
+        self.distance_to_wp = math.hypot(wp1_n - self.north, wp1_e - self.east)
+        self.target_bearing = math.atan2(wp1_e - self.east, wp1_n - self.north)
+        self.a_cmd = lateral_acceleration(self.north, self.east, self.v_north, self.v_east, aim.north, aim.east)
+        water = self.sensors.water_speed_mps
+        rudder = rudder_command(self.a_cmd, self.yaw_rate, self.ground_speed,
+                                water if water == water else self.ground_speed,
+                                g.wheelbase, g.k_yaw_rate, g.max_rudder)
+        return Demand(rudder, self._throttle())
+
+    def _throttle(self) -> float:
+        g = self._g
+        if self.speed_setpoint == self.speed_setpoint:
+            measured = self.ground_speed if self.speed_over_ground else self.sensors.water_speed_mps
+            return self.speed_controller.throttle(self.speed_setpoint, measured, NOMINAL_DT,
+                                                  g.spd_kp, g.spd_ki, g.spd_ff)
+        if self.mission_throttle_override == self.mission_throttle_override:
+            return self.mission_throttle_override
+        return g.mission_throttle
+
+    # ------------------------------------------------------------------ missions
+    def _mission_change_guard(self) -> str:
+        if self.mode.is_autopilot_mode:
+            return f"the mission cannot change in {self.mode.mode.value} mode"
+        return ""
+
+    def _resolve_points(self, items: tuple[MissionItem, ...]) -> list[tuple[float, float] | None]:
+        assert self.frame is not None
+        points: list[tuple[float, float] | None] = []
+        for item in items:
+            if item.command != CMD_NAV_WAYPOINT:
+                points.append(None)
+            elif item.frame in GLOBAL_FRAMES:
+                points.append(self.frame.to_local(item.x, item.y))
+            elif item.frame == MissionFrame.LOCAL_OFFSET_NED:
+                points.append((self.north + item.x, self.east + item.y))
+            else:
+                points.append((item.x, item.y))
+        return points
+
+    def _start_sequence(self, t: float, first_seq: int) -> str:
+        items = self.mission.items()
+        if not any(item.command in (CMD_NAV_WAYPOINT, CMD_NAV_RETURN_TO_LAUNCH) for item in items[first_seq:]):
+            return "the mission has no waypoint to go to"
+        if self.frame is None:
+            return "no GPS position fix yet"
+        if self.home is not None:
+            self._reorigin(*self.home)  # local frame and LOCAL_NED items are relative to home
+        points = self._resolve_points(items)
+        self.speed_setpoint = math.nan
+        self.mission_throttle_override = math.nan
+        self.speed_controller.reset()
+        actions = self.sequencer.start(items, points, (self.north, self.east), first_seq, self._g.loop,
+                                       self._g.init_point)
+        self._apply_actions(t, actions)
+        return ""
+
+    def _apply_actions(self, t: float, actions: list[Action]) -> None:
+        for action in actions:
+            if action.kind is ActionKind.CURRENT:
+                self._event(t, EventKind.MISSION_CURRENT, f"Heading to waypoint {action.seq}", SEVERITY_INFO,
+                            seq=action.seq)
+            elif action.kind is ActionKind.REACHED:
+                self._event(t, EventKind.WAYPOINT_REACHED, f"Reached waypoint {action.seq}", SEVERITY_INFO,
+                            seq=action.seq)
+            elif action.kind is ActionKind.SPEED:
+                self._apply_speed_item(t, action.item)
+            elif action.kind is ActionKind.RETURN:
+                self._switch_mode(t, Mode.RETURN, f"Mission item {action.seq}: return to launch", SEVERITY_NOTICE)
+            elif action.kind is ActionKind.COMPLETE:
+                if action.loop:
+                    self._event(t, EventKind.MISSION_COMPLETE, "Mission complete; starting over", SEVERITY_INFO,
+                                loop=True)
+                else:
+                    self._event(t, EventKind.MISSION_COMPLETE, "Mission complete; holding", SEVERITY_INFO, loop=False)
+                    self._switch_mode(t, Mode.HOLD, "Mission complete", SEVERITY_INFO)
+
+    def _apply_speed_item(self, t: float, item: MissionItem) -> None:
+        if item.param2 != NO_CHANGE:
+            self._set_speed_setpoint(item.param2, item.param1 == SPEED_TYPE_GROUND)
+        if item.param3 != NO_CHANGE:
+            self.mission_throttle_override = item.param3 / 100.0
+            self.speed_setpoint = math.nan
+        self._event(t, EventKind.INFO, f"Mission item {item.seq}: speed {item.param2:g} m/s, "
+                    f"throttle {item.param3:g} %", SEVERITY_INFO, seq=item.seq)
+
+    def _set_speed_setpoint(self, speed: float, ground: bool) -> None:
+        if not self.speed_setpoint == speed or self.speed_over_ground != ground:
+            self.speed_controller.reset()
+        self.speed_setpoint, self.speed_over_ground = speed, ground
+
+    # ------------------------------------------------------------------ modes
+    def _switch_mode(self, t: float, mode: Mode, text: str, severity: int = SEVERITY_INFO) -> CommandResult:
+        new = self.modes[mode]
+        result = new.enter(self, t)
+        if not result.accepted:
+            return result
+        old = self.mode
+        old.exit(self, t)
+        if old.mode is Mode.AUTO and mode is not Mode.AUTO:
+            self.goto_target = None
+        if old.is_autopilot_mode and not new.is_autopilot_mode:
+            self.aim = (math.nan, math.nan)
+            self.crosstrack = self.distance_to_wp = self.target_bearing = math.nan
+            self.a_cmd = 0.0
+        self.mode = new
+        self.output.forget()  # the new mode's first orders go out at once
+        self._event(t, EventKind.MODE_CHANGED, text, severity, mode=mode.value, previous=old.mode.value)
+        return result
+
+    # ------------------------------------------------------------------ VehicleCore requests
+    def request_mode(self, t: float, mode: Mode) -> CommandResult:
+        if mode is self.mode.mode:
+            return CommandResult.ok()
+        if mode is Mode.FAULT:
+            return self._refuse(t, Refusal.DENIED, "Fault is entered by the autopilot, not requested")
+        if self.mode.mode is Mode.FAULT and mode is not Mode.MANUAL:
+            return self._refuse(t, Refusal.DENIED, "leave Fault by switching to Manual first")
+        leaving_fault = self.mode.mode is Mode.FAULT
+        if mode is Mode.AUTO:
+            self.sequencer.stop()  # a fresh Auto starts the mission from its beginning
+        result = self._switch_mode(t, mode, f"Mode {mode.value}")
+        if not result.accepted:
+            return self._refuse(t, result.refusal, result.reason)
+        if leaving_fault:
+            self.fault_reasons = ()
+            self.estop_latched = False
+            self.armed = True
+        return result
+
+    def start_mission(self, t: float, first_seq: int = 0) -> CommandResult:
+        items = self.mission.items()
+        if not 0 <= first_seq < max(len(items), 1) or not items:
+            return self._refuse(t, Refusal.INVALID, f"no mission item {first_seq} (mission has {len(items)})")
+        if self.mode.mode is Mode.FAULT:
+            return self._refuse(t, Refusal.DENIED, "leave Fault by switching to Manual first")
+        reason = self.auto_readiness(t)
+        if reason:
+            return self._refuse(t, Refusal.TEMPORARILY_REJECTED, reason)
+        self.goto_target = None
+        if self.mode.mode is Mode.AUTO:
+            reason = self._start_sequence(t, first_seq)
+            return self._refuse(t, Refusal.TEMPORARILY_REJECTED, reason) if reason else CommandResult.ok()
+        self.sequencer.stop()
+        reason = self._start_sequence(t, first_seq)
+        if reason:
+            return self._refuse(t, Refusal.TEMPORARILY_REJECTED, reason)
+        result = self._switch_mode(t, Mode.AUTO, "Mode auto (mission start)")
+        if not result.accepted:
+            self.sequencer.stop()
+            return self._refuse(t, result.refusal, result.reason)
+        return result
+
+    def set_current_waypoint(self, t: float, seq: int) -> CommandResult:
+        items = self.mission.items()
+        if not 0 <= seq < len(items):
+            return self._refuse(t, Refusal.INVALID, f"no mission item {seq} (mission has {len(items)})")
+        if self.sequencer.active and self.mode.mode is Mode.AUTO:
+            self._apply_actions(t, self.sequencer.jump_to(seq, (self.north, self.east), self._g.loop))
+        else:
+            self.next_start_seq = seq  # used when Auto is next entered
+            self._event(t, EventKind.MISSION_CURRENT, f"Waypoint {seq} will be first", SEVERITY_INFO, seq=seq)
+        return CommandResult.ok()
+
+    def set_manual_input(self, t: float, rudder: float, throttle: float) -> CommandResult:
+        for name, value in (("rudder", rudder), ("throttle", throttle)):
+            if not isinstance(value, (int, float)) or not math.isfinite(value) or not -1.0 <= value <= 1.0:
+                return self._refuse(t, Refusal.INVALID, f"manual {name} {value!r} outside -1..1")
+        self.manual_rudder, self.manual_throttle, self.manual_t = float(rudder), float(throttle), t
+        return CommandResult.ok()
+
+    def note_gcs_heartbeat(self, t: float) -> None:
+        self.gcs_last_t = t
+
+    def set_actuators_enabled(self, t: float, enabled: bool) -> CommandResult:
+        if enabled == self.armed:
+            return CommandResult.ok()
+        if enabled and self.mode.mode is Mode.FAULT:
+            return self._refuse(t, Refusal.DENIED, "leave Fault by switching to Manual first")
+        self.armed = enabled
+        self._event(t, EventKind.INFO, "Actuators enabled" if enabled else "Actuators disabled", SEVERITY_NOTICE)
+        if not enabled and self.mode.is_autopilot_mode:
+            self._switch_mode(t, Mode.HOLD, "Disarmed: holding", SEVERITY_NOTICE)
+        return CommandResult.ok()
+
+    def emergency_stop(self, t: float) -> CommandResult:
+        self.estop_latched = True
+        self._check_health(t)
+        if self.mode.mode is not Mode.FAULT:
+            self.fault_reasons = ("emergency stop",)
+            self._switch_mode(t, Mode.FAULT, "Fault: emergency stop", SEVERITY_EMERGENCY)
+        return CommandResult.ok()
+
+    def set_speed(self, t: float, speed_mps: float, ground: bool = False) -> CommandResult:
+        if not isinstance(speed_mps, (int, float)) or speed_mps != speed_mps or speed_mps <= 0.0:
+            self.speed_setpoint = math.nan
+            self._event(t, EventKind.INFO, "Speed control off: fixed mission throttle", SEVERITY_INFO)
+            return CommandResult.ok()
+        if not math.isfinite(speed_mps) or speed_mps > self._g.spd_max:
+            return self._refuse(t, Refusal.INVALID, f"speed {speed_mps} m/s above SPD_MAX {self._g.spd_max:g}")
+        self._set_speed_setpoint(float(speed_mps), ground)
+        self._event(t, EventKind.INFO, f"Speed setpoint {speed_mps:g} m/s "
+                    f"({'ground' if ground else 'water'})", SEVERITY_INFO)
+        return CommandResult.ok()
+
+    def set_home(self, t: float, lat_deg: float | None, lon_deg: float | None) -> CommandResult:
+        if lat_deg is None and lon_deg is None:
+            if not self.position_fix or self.frame is None:
+                return self._refuse(t, Refusal.TEMPORARILY_REJECTED, "no GPS position fix to use as home")
+            lat_deg, lon_deg = self.frame.to_global(self.north, self.east)
+        elif lat_deg is None or lon_deg is None:
+            return self._refuse(t, Refusal.INVALID, "home needs both latitude and longitude")
+        if not (math.isfinite(lat_deg) and math.isfinite(lon_deg)) or abs(lat_deg) > 90 or abs(lon_deg) > 180 \
+                or (lat_deg == 0.0 and lon_deg == 0.0):
+            return self._refuse(t, Refusal.INVALID, f"home {lat_deg}, {lon_deg} is not a valid position")
+        self.home = (float(lat_deg), float(lon_deg))
+        self._event(t, EventKind.INFO, f"Home set to {lat_deg:.7f}, {lon_deg:.7f}", SEVERITY_INFO)
+        return CommandResult.ok()
+
+    def reposition(self, t: float, lat_deg: float, lon_deg: float) -> CommandResult:
+        if not (isinstance(lat_deg, (int, float)) and isinstance(lon_deg, (int, float))) or \
+                not (math.isfinite(lat_deg) and math.isfinite(lon_deg)) or abs(lat_deg) > 90 or abs(lon_deg) > 180:
+            return self._refuse(t, Refusal.INVALID, f"reposition target {lat_deg}, {lon_deg} is not a position")
+        if self.mode.mode is Mode.FAULT:
+            return self._refuse(t, Refusal.DENIED, "leave Fault by switching to Manual first")
+        reason = self.auto_readiness(t)
+        if reason:
+            return self._refuse(t, Refusal.TEMPORARILY_REJECTED, reason)
+        self.sequencer.stop()
+        self.goto_target = self.frame.to_local(lat_deg, lon_deg)
+        self.goto_origin = (self.north, self.east)
+        if self.mode.mode is not Mode.AUTO:
+            result = self._switch_mode(t, Mode.AUTO, "Mode auto (reposition)")
+            if not result.accepted:
+                self.goto_target = None
+                return self._refuse(t, result.refusal, result.reason)
+        self._event(t, EventKind.INFO, f"Going to {lat_deg:.7f}, {lon_deg:.7f}, then holding", SEVERITY_INFO)
+        return CommandResult.ok()
+
+    def start_rudder_calibration(self, t: float) -> CommandResult:
+        if self.mode.is_autopilot_mode:
+            return self._refuse(t, Refusal.DENIED, f"rudder calibration is refused in {self.mode.mode.value} mode")
+        if self.rc_override:
+            return self._refuse(t, Refusal.TEMPORARILY_REJECTED, "the RC transmitter drives the actuators")
+        self._pending.append(rudder_calibration_frame())
+        self._event(t, EventKind.INFO, "Rudder calibration started", SEVERITY_NOTICE)
+        return CommandResult.ok()
+
+    # ------------------------------------------------------------------ reporting
+    def drain_events(self) -> list[Event]:
+        events, self.events = self.events, []
+        return events
+
+    def _event(self, t: float, kind: EventKind, text: str, severity: int = SEVERITY_INFO, **data) -> None:
+        self.events.append(Event(t, kind, text, severity, data))
+
+    def _refuse(self, t: float, refusal: Refusal | None, reason: str) -> CommandResult:
+        self._event(t, EventKind.REFUSAL, reason, SEVERITY_WARNING)
+        return CommandResult.refused(refusal or Refusal.DENIED, reason)
+
+    def snapshot(self) -> VehicleSnapshot:
+        s, t, g = self.sensors, self.t, self._g
+        timeout = g.limits.sensor_timeout
+        if self.frame is not None and self.north == self.north:
+            lat, lon = self.frame.to_global(self.north, self.east)
+        else:
+            lat = lon = math.nan
+        fix_type = 3 if s.gnss_mode == GNSS_MODE_3D else 2 if s.gnss_mode == GNSS_MODE_2D else 0
+        rates = (s.rate_x, s.rate_y, s.rate_z)
+        batteries = (BatteryState("actuators", s.battery_v, s.battery_a, math.nan),) \
+            if s.battery_v == s.battery_v else ()
+        return VehicleSnapshot(
+            t=t, mode=self.mode.mode, actuators_enabled=self.armed and self.mode.actuators_live,
+            fault_reasons=self.fault_reasons if self.mode.mode is Mode.FAULT else (),
+            rc_override=self.rc_override, lat_deg=lat, lon_deg=lon, north_m=self.north, east_m=self.east,
+            position_fix=self.position_fix, gps_fix_type=fix_type, satellites=s.satellites, hdop=s.hdop,
+            heading_rad=s.yaw, roll_rad=s.roll, pitch_rad=s.pitch, yaw_rate_rps=self.yaw_rate,
+            body_rates_rps=rates, course_rad=self.course, ground_speed_mps=self.ground_speed,
+            water_speed_mps=s.water_speed_mps, rudder_angle_rad=s.rudder_angle_rad,
+            rudder_command_rad=self.rudder_cmd if self.rudder_cmd is not None else math.nan,
+            throttle_command=self.throttle_cmd if self.throttle_cmd is not None else 0.0,
+            prop_rpm=s.prop_rpm, home=self.home, mission_current=self.sequencer.current_seq,
+            mission_count=len(self.mission.items()), crosstrack_m=self.crosstrack,
+            distance_to_waypoint_m=self.distance_to_wp, target_bearing_rad=self.target_bearing,
+            aim_point_ne=self.aim, lateral_accel_cmd=self.a_cmd, speed_setpoint_mps=self.speed_setpoint,
+            health={name: SubsystemHealth(s.enabled(name, t, timeout), s.active(name, t, timeout))
+                    for name in SUBSYSTEMS},
+            batteries=batteries, wind_speed_mps=s.wind_speed_mps, wind_direction_rad=s.wind_dir_rad,
+            water_depth_m=s.water_depth_m, water_temp_c=s.water_temp_c,
+        )

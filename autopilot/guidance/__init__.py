@@ -1,0 +1,1 @@
+"""Guidance and control (thesis §4.4): L2+ aim point, lateral acceleration, rudder mapping, throttle."""

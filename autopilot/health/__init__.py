@@ -1,0 +1,1 @@
+"""Health (thesis §2.7): the fault triggers that put the boat in Fault."""

@@ -1,0 +1,84 @@
+"""Fault triggers, evaluated every step from the sensor state and the core's own records.
+
+Each trigger has a stable name (used in events and `VehicleSnapshot.fault_reasons`):
+  "<subsystem> lost"  a core subsystem (gps, imu, dst800, rudder, prop) that was enabled and active
+                      no longer is (one never seen since boot raises nothing, as in the firmware)
+  "gps bad"           GPS heard but no accepted fix for GPS_BAD_TIMEOUT
+  "emergency stop"    e-stop from the ground station or an RC/rudder node error bit
+  "gcs silent"        no ground-station heartbeat for GCS_TIMEOUT
+  "rudder stalled"    rudder node reports its motor inoperable, or lags its order for STALL_TIME
+  "prop stalled"      propeller below STALL_PROP_RPM with throttle > 0.2 for STALL_TIME
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from canbus.nodes import NodeId, RudderError
+from autopilot.sensing.sensor_state import SensorState
+
+CORE_SUBSYSTEMS = ("gps", "imu", "dst800", "rudder", "prop")
+STALL_THROTTLE = 0.2
+# Triggers that put the boat in Fault whatever the mode; the others only while navigating.
+ANY_MODE_TRIGGERS = frozenset({"emergency stop", "rudder stalled", "prop stalled"})
+
+
+@dataclass(slots=True)
+class HealthLimits:
+    sensor_timeout: float
+    node_timeout: float
+    gps_bad_timeout: float
+    gcs_timeout: float
+    stall_time: float
+    stall_rudder_error: float
+    stall_prop_rpm: float
+
+
+class FaultMonitor:
+    def __init__(self) -> None:
+        self.rudder_lag_since = math.inf
+        self.prop_stall_since = math.inf
+        self.ever_active: set[str] = set()
+
+    def core_missing(self, sensors: SensorState, t: float, timeout: float) -> list[str]:
+        """The core subsystems not enabled and active: why Auto cannot be entered."""
+        return [name for name in CORE_SUBSYSTEMS
+                if not (sensors.enabled(name, t, timeout) and sensors.active(name, t, timeout))]
+
+    def triggers(self, t: float, sensors: SensorState, limits: HealthLimits, last_fix_t: float,
+                 gcs_last_t: float, estop: bool, rudder_cmd: float | None, throttle_cmd: float | None) -> frozenset[str]:
+        missing = self.core_missing(sensors, t, limits.sensor_timeout)
+        if len(self.ever_active) < len(CORE_SUBSYSTEMS):
+            self.ever_active.update(name for name in CORE_SUBSYSTEMS if name not in missing)
+        active = [f"{name} lost" for name in missing if name in self.ever_active]
+        if sensors.enabled("gps", t, limits.sensor_timeout) and t - last_fix_t > limits.gps_bad_timeout:
+            active.append("gps bad")
+        if estop or sensors.estop_seen(t, limits.node_timeout):
+            active.append("emergency stop")
+        if t - gcs_last_t > limits.gcs_timeout:
+            active.append("gcs silent")
+        if self._rudder_stalled(t, sensors, limits, rudder_cmd):
+            active.append("rudder stalled")
+        if self._prop_stalled(t, sensors, limits, throttle_cmd):
+            active.append("prop stalled")
+        return frozenset(active)
+
+    def _rudder_stalled(self, t: float, sensors: SensorState, limits: HealthLimits, cmd: float | None) -> bool:
+        if sensors.node_errors(NodeId.RUDDER, t, limits.node_timeout) & RudderError.MOTOR_INOPERABLE:
+            return True
+        lagging = cmd is not None and abs(cmd - sensors.rudder_angle_rad) > limits.stall_rudder_error
+        if not lagging:
+            self.rudder_lag_since = math.inf
+            return False
+        self.rudder_lag_since = min(self.rudder_lag_since, t)
+        return t - self.rudder_lag_since >= limits.stall_time
+
+    def _prop_stalled(self, t: float, sensors: SensorState, limits: HealthLimits, throttle: float | None) -> bool:
+        stalled_now = (throttle is not None and abs(throttle) > STALL_THROTTLE
+                       and sensors.enabled("prop", t, limits.sensor_timeout)
+                       and abs(sensors.prop_rpm) < limits.stall_prop_rpm)
+        if not stalled_now:
+            self.prop_stall_since = math.inf
+            return False
+        self.prop_stall_since = min(self.prop_stall_since, t)
+        return t - self.prop_stall_since >= limits.stall_time

@@ -1,0 +1,1 @@
+"""Missions (thesis §2.6): the validated mission store and the sequencer that turns it into legs."""

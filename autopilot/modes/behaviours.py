@@ -1,0 +1,127 @@
+"""The five SeaSlug modes. Each answers questions about itself (reporting asks the mode, never the
+number) and, every step, says what the actuators should do: a `Demand` of rudder (rad, + = port) and
+throttle (-1..1), where None means "do not command this actuator".
+
+Modes act on a `Vehicle` (the core) through the small set of methods named in `Vehicle` below.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol
+
+from autopilot.api import CommandResult, Mode, Refusal
+
+RUDDER_CENTRED_RAD = 0.03        # the rudder node's own dead band (firmware_facts §5)
+FAULT_CENTRING_TIMEOUT_S = 5.0   # stop ordering the rudder after this even if it never reports centred
+
+
+@dataclass(frozen=True, slots=True)
+class Demand:
+    rudder: float | None
+    throttle: float | None
+
+
+NEUTRAL = Demand(0.0, 0.0)
+RELEASED = Demand(None, None)
+
+
+class Vehicle(Protocol):
+    def manual_demand(self, t: float) -> Demand: ...
+    def auto_readiness(self, t: float) -> str: ...
+    def begin_mission(self, t: float) -> str: ...
+    def follow_mission(self, t: float) -> Demand: ...
+    def begin_return(self, t: float) -> str: ...
+    def follow_return(self, t: float) -> Demand: ...
+    def measured_rudder(self) -> float: ...
+
+
+class ModeBehaviour:
+    mode: Mode
+    requires_position = False
+    is_autopilot_mode = False
+    has_manual_input = False
+    actuators_live = True     # reported as "armed"
+
+    def enter(self, vehicle: Vehicle, t: float) -> CommandResult:
+        return CommandResult.ok()
+
+    def exit(self, vehicle: Vehicle, t: float) -> None:
+        return None
+
+    def update(self, vehicle: Vehicle, t: float) -> Demand:
+        raise NotImplementedError
+
+
+class ManualMode(ModeBehaviour):
+    mode = Mode.MANUAL
+    has_manual_input = True
+
+    def update(self, vehicle: Vehicle, t: float) -> Demand:
+        return vehicle.manual_demand(t)
+
+
+class HoldMode(ModeBehaviour):
+    mode = Mode.HOLD
+
+    def update(self, vehicle: Vehicle, t: float) -> Demand:
+        return NEUTRAL
+
+
+class AutoMode(ModeBehaviour):
+    mode = Mode.AUTO
+    requires_position = True
+    is_autopilot_mode = True
+
+    def enter(self, vehicle: Vehicle, t: float) -> CommandResult:
+        reason = vehicle.auto_readiness(t) or vehicle.begin_mission(t)
+        if reason:
+            return CommandResult.refused(Refusal.TEMPORARILY_REJECTED, reason)
+        return CommandResult.ok()
+
+    def update(self, vehicle: Vehicle, t: float) -> Demand:
+        return vehicle.follow_mission(t)
+
+
+class ReturnMode(ModeBehaviour):
+    mode = Mode.RETURN
+    requires_position = True
+    is_autopilot_mode = True
+
+    def enter(self, vehicle: Vehicle, t: float) -> CommandResult:
+        reason = vehicle.auto_readiness(t) or vehicle.begin_return(t)
+        if reason:
+            return CommandResult.refused(Refusal.TEMPORARILY_REJECTED, reason)
+        return CommandResult.ok()
+
+    def update(self, vehicle: Vehicle, t: float) -> Demand:
+        return vehicle.follow_return(t)
+
+
+class FaultMode(ModeBehaviour):
+    """Rudder ordered to centre until it is there (or a timeout), then released; propeller stopped."""
+
+    mode = Mode.FAULT
+    actuators_live = False
+
+    def __init__(self) -> None:
+        self.entered_t = -math.inf
+        self.rudder_released = False
+
+    def enter(self, vehicle: Vehicle, t: float) -> CommandResult:
+        self.entered_t = t
+        self.rudder_released = False
+        return CommandResult.ok()
+
+    def update(self, vehicle: Vehicle, t: float) -> Demand:
+        if not self.rudder_released:
+            angle = vehicle.measured_rudder()
+            centred = abs(angle) < RUDDER_CENTRED_RAD
+            # the centre order goes out at least once, in the step the fault is entered
+            self.rudder_released = t > self.entered_t and (
+                centred or t - self.entered_t >= FAULT_CENTRING_TIMEOUT_S)
+        return Demand(None if self.rudder_released else 0.0, 0.0)
+
+
+def make_modes() -> dict[Mode, ModeBehaviour]:
+    return {m.mode: m for m in (ManualMode(), HoldMode(), AutoMode(), ReturnMode(), FaultMode())}

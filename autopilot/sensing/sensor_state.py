@@ -1,0 +1,258 @@
+"""The latest value of every sensor on the bus, each with the time it arrived, and subsystem health.
+
+`SensorState.apply(t, decoded)` takes one `canbus.frames.Decoded`; nothing here decodes bytes.
+Health follows firmware_facts §3.3: a subsystem is *enabled* while any of its frames arrived within
+SENSOR_TIMEOUT and *active* while valid data did (for the rudder: calibrated, not calibrating, no
+error; for the propeller drive: heartbeats and not booting; for the RC node: in manual override).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from canbus.frames import Decoded
+from canbus.nodes import Acs300Status, NodeId, RcError, RcStatus, RudderError, RudderStatus
+
+SUBSYSTEMS = ("gps", "imu", "dst800", "rudder", "prop", "power", "wso100", "rc")
+NEVER = -math.inf
+
+GNSS_MODE_2D = 1   # 129539 actualMode codes
+GNSS_MODE_3D = 2
+KELVIN = 273.15
+
+
+@dataclass(slots=True)
+class NodeStatus:
+    """Latest 0x090 STATUS of one node."""
+
+    t: float
+    status: int
+    errors: int
+
+
+class SensorState:
+    """Latest readings (SI units, NaN = never received) and per-subsystem freshness times."""
+
+    def __init__(self) -> None:
+        self.last_seen = dict.fromkeys(SUBSYSTEMS, NEVER)    # any frame of the subsystem
+        self.last_valid = dict.fromkeys(SUBSYSTEMS, NEVER)   # a frame with valid data
+        self.nodes: dict[int, NodeStatus] = {}
+        # GPS
+        self.gps_fix_t = NEVER        # time of the latest not-yet-consumed 129025 position
+        self.gps_fix_new = False
+        self.lat_deg = math.nan
+        self.lon_deg = math.nan
+        self.gnss_mode = -1           # 129539 actual mode code, -1 = unknown
+        self.hdop = math.nan
+        self.satellites = 0
+        self.cog_rad = math.nan
+        self.sog_mps = math.nan
+        self.gps_vel_t = NEVER
+        # IMU (Tokimec)
+        self.yaw = self.pitch = self.roll = math.nan
+        self.rate_x = self.rate_y = self.rate_z = math.nan
+        self.imu_rates_new = False
+        # DST800
+        self.water_speed_mps = math.nan
+        self.water_depth_m = math.nan
+        self.water_temp_c = math.nan
+        # rudder
+        self.rudder_angle_rad = math.nan
+        self.rudder_details_ok = False      # 0x080 enabled and calibrated and not calibrating
+        self.rudder_calibrating = False
+        self.rudder_secondary_order = math.nan  # 127245 order from another node (the RC node)
+        # propeller drive
+        self.prop_rpm = math.nan
+        self.prop_status = 0
+        self.rc_throttle_raw = math.nan
+        # power, weather
+        self.battery_v = math.nan
+        self.battery_a = math.nan
+        self.wind_speed_mps = math.nan
+        self.wind_dir_rad = math.nan
+        self.air_temp_c = math.nan
+
+    # ----- frame intake -----
+    def apply(self, t: float, decoded: Decoded) -> None:
+        handler = _HANDLERS.get(decoded.name)
+        if handler is not None:
+            handler(self, t, decoded)
+
+    def _seen(self, name: str, t: float, valid: bool) -> None:
+        self.last_seen[name] = t
+        if valid:
+            self.last_valid[name] = t
+
+    def _node_status(self, t: float, d: Decoded) -> None:
+        node = d.fields["node_id"]
+        status, errors = int(d.fields["status"]), int(d.fields["errors"])
+        self.nodes[node] = NodeStatus(t, status, errors)
+        if node == NodeId.RUDDER:
+            ok = bool(status & RudderStatus.CALIBRATED) and not status & RudderStatus.CALIBRATING and errors == 0
+            self.rudder_calibrating = bool(status & RudderStatus.CALIBRATING)
+            self._seen("rudder", t, ok)
+        elif node == NodeId.RC:
+            self._seen("rc", t, bool(status & RcStatus.MANUAL_MODE) and not errors & RcError.ESTOP)
+
+    def _gnss_dops(self, t: float, d: Decoded) -> None:
+        mode = d.fields.get("actualMode")
+        self.gnss_mode = -1 if mode is None else int(mode)
+        self.hdop = _num(d.fields.get("hdop"))
+        self._seen("gps", t, self.gnss_mode in (GNSS_MODE_2D, GNSS_MODE_3D) and self.hdop == self.hdop)
+
+    def _position(self, t: float, d: Decoded) -> None:
+        lat, lon = d.fields.get("latitude"), d.fields.get("longitude")
+        valid = lat is not None and lon is not None and self.gnss_mode in (GNSS_MODE_2D, GNSS_MODE_3D)
+        self._seen("gps", t, valid)
+        if valid and (lat != self.lat_deg or lon != self.lon_deg):  # a repeat is the 5 Hz output of 4 Hz data
+            self.lat_deg, self.lon_deg = float(lat), float(lon)
+            self.gps_fix_t = t
+            self.gps_fix_new = True
+
+    def _cog_sog(self, t: float, d: Decoded) -> None:
+        cog, sog = d.fields.get("cog"), d.fields.get("sog")
+        valid = cog is not None and sog is not None
+        self._seen("gps", t, valid)
+        if valid:
+            self.cog_rad, self.sog_mps, self.gps_vel_t = float(cog), float(sog), t
+
+    def _gnss_position(self, t: float, d: Decoded) -> None:
+        sats = d.fields.get("numberOfSvs")
+        self._seen("gps", t, False)
+        if sats is not None:
+            self.satellites = int(sats)
+
+    def _gps_time(self, t: float, d: Decoded) -> None:
+        self._seen("gps", t, False)
+
+    def _imu_attitude(self, t: float, d: Decoded) -> None:
+        self.yaw, self.pitch, self.roll = d.fields["yaw"], d.fields["pitch"], d.fields["roll"]
+        self._seen("imu", t, True)
+
+    def _imu_rates(self, t: float, d: Decoded) -> None:
+        self.rate_x, self.rate_y, self.rate_z = d.fields["x_rate"], d.fields["y_rate"], d.fields["z_rate"]
+        self.imu_rates_new = True
+        self._seen("imu", t, True)
+
+    def _imu_other(self, t: float, d: Decoded) -> None:
+        self._seen("imu", t, True)
+
+    def _water_speed(self, t: float, d: Decoded) -> None:
+        speed = d.fields.get("speedWaterReferenced")
+        if speed is not None:
+            self.water_speed_mps = float(speed)
+        self._seen("dst800", t, speed is not None)
+
+    def _water_depth(self, t: float, d: Decoded) -> None:
+        depth = d.fields.get("depth")
+        if depth is not None:
+            self.water_depth_m = float(depth)
+        self._seen("dst800", t, depth is not None)
+
+    def _environment(self, t: float, d: Decoded) -> None:
+        temp = d.fields.get("waterTemperature")
+        if temp is not None:
+            self.water_temp_c = float(temp) - KELVIN
+        self._seen("dst800", t, False)  # counts as enabled, not active (firmware_facts §2, 130310)
+
+    def _rudder(self, t: float, d: Decoded) -> None:
+        if d.source == NodeId.RUDDER:
+            position = d.fields.get("position")
+            if position is not None:
+                self.rudder_angle_rad = float(position)
+                self.last_seen["rudder"] = t
+        else:
+            order = d.fields.get("angleOrder")
+            self.rudder_secondary_order = math.nan if order is None else float(order)
+
+    def _rudder_details(self, t: float, d: Decoded) -> None:
+        f = d.fields
+        self.rudder_details_ok = bool(f["enabled"]) and bool(f["calibrated"]) and not f["calibrating"]
+        self.rudder_calibrating = bool(f["calibrating"])
+        self._seen("rudder", t, self.rudder_details_ok)
+
+    def _acs300_heartbeat(self, t: float, d: Decoded) -> None:
+        self.prop_rpm = float(d.fields["data_a"])
+        self.prop_status = int(d.fields["status"])
+        self._seen("prop", t, not self.prop_status & Acs300Status.BOOTING)
+
+    def _acs300_write(self, t: float, d: Decoded) -> None:
+        self.rc_throttle_raw = float(d.fields["value"])
+
+    def _battery(self, t: float, d: Decoded) -> None:
+        v, a = d.fields.get("voltage"), d.fields.get("current")
+        valid = v is not None and a is not None
+        if valid:
+            self.battery_v, self.battery_a = float(v), float(a)
+        self._seen("power", t, valid)
+
+    def _wind(self, t: float, d: Decoded) -> None:
+        speed, angle = d.fields.get("windSpeed"), d.fields.get("windAngle")
+        if speed is not None:
+            self.wind_speed_mps = float(speed)
+        if angle is not None:
+            self.wind_dir_rad = float(angle)
+        self._seen("wso100", t, speed is not None or angle is not None)
+
+    def _environment2(self, t: float, d: Decoded) -> None:
+        if d.source == NodeId.RUDDER:
+            return  # the rudder node's box temperature is not weather data (firmware QUIRK, §2)
+        temp = d.fields.get("temperature")
+        if temp is not None:
+            self.air_temp_c = float(temp) - KELVIN
+        self._seen("wso100", t, temp is not None)
+
+    # ----- health -----
+    def enabled(self, name: str, t: float, timeout: float) -> bool:
+        return t - self.last_seen[name] <= timeout
+
+    def active(self, name: str, t: float, timeout: float) -> bool:
+        if name == "rudder":
+            return self.enabled(name, t, timeout) and self.rudder_calibrated(t, timeout) and not self.rudder_calibrating
+        return t - self.last_valid[name] <= timeout
+
+    def rudder_calibrated(self, t: float, timeout: float) -> bool:
+        return t - self.last_valid["rudder"] <= timeout
+
+    def node_errors(self, node: int, t: float, timeout: float) -> int:
+        status = self.nodes.get(node)
+        return status.errors if status is not None and t - status.t <= timeout else 0
+
+    def rc_manual(self, t: float, timeout: float) -> bool:
+        """The RC node says its transmitter is connected with the switch in manual (it drives)."""
+        status = self.nodes.get(NodeId.RC)
+        return status is not None and t - status.t <= timeout and bool(status.status & RcStatus.MANUAL_MODE)
+
+    def estop_seen(self, t: float, timeout: float) -> bool:
+        return bool(self.node_errors(NodeId.RC, t, timeout) & RcError.ESTOP
+                    or self.node_errors(NodeId.RUDDER, t, timeout) & RudderError.ESTOP)
+
+
+def _num(value: float | int | None) -> float:
+    return math.nan if value is None else float(value)
+
+
+_HANDLERS = {
+    "NODE_STATUS": SensorState._node_status,
+    "PGN129539": SensorState._gnss_dops,
+    "PGN129025": SensorState._position,
+    "PGN129026": SensorState._cog_sog,
+    "PGN129029": SensorState._gnss_position,
+    "PGN126992": SensorState._gps_time,
+    "IMU_DATA": SensorState._imu_attitude,
+    "ANG_VEL_DATA": SensorState._imu_rates,
+    "ACCEL_DATA": SensorState._imu_other,
+    "GPS_POS_DATA": SensorState._imu_other,
+    "GPS_EST_POS_DATA": SensorState._imu_other,
+    "GPS_VEL_DATA": SensorState._imu_other,
+    "PGN128259": SensorState._water_speed,
+    "PGN128267": SensorState._water_depth,
+    "PGN130310": SensorState._environment,
+    "PGN127245": SensorState._rudder,
+    "RUDDER_DETAILS": SensorState._rudder_details,
+    "ACS300_HEARTBEAT": SensorState._acs300_heartbeat,
+    "ACS300_WR_PARAM": SensorState._acs300_write,
+    "PGN127508": SensorState._battery,
+    "PGN130306": SensorState._wind,
+    "PGN130311": SensorState._environment2,
+}
