@@ -6,6 +6,7 @@ Field: `socketcan` on `can0` (the [can] section). SITL: `socketcand` against the
 from __future__ import annotations
 
 import logging
+import socket
 
 import can
 
@@ -34,6 +35,7 @@ def open_bus(interface: str, channel: str, **kwargs) -> can.BusABC:
         missing = {"host", "port"} - set(kwargs)
         if missing:
             raise CanBusUnavailable(f"socketcand needs {sorted(missing)}")
+        _check_listening(kwargs["host"], kwargs["port"])
         socketcand_log = logging.getLogger(_SOCKETCAND_LOGGER)
         if _not_incomplete_message not in socketcand_log.filters:
             socketcand_log.addFilter(_not_incomplete_message)
@@ -42,6 +44,16 @@ def open_bus(interface: str, channel: str, **kwargs) -> can.BusABC:
     except (can.CanError, OSError, ValueError, ImportError) as exc:
         where = f"{kwargs['host']}:{kwargs['port']} " if interface == "socketcand" else ""
         raise CanBusUnavailable(f"cannot open CAN interface {interface!r} channel {channel!r} {where}: {exc}") from exc
+
+
+def _check_listening(host: str, port: int) -> None:
+    # python-can's socketcand client retries a refused connect in a tight loop for 10 s; fail fast instead.
+    try:
+        socket.create_connection((host, port), timeout=2).close()
+    except OSError as exc:
+        raise CanBusUnavailable(
+            f"no CAN hub listening on {host}:{port} ({exc.strerror or exc}); start it with `seaslug can-hub`"
+        ) from exc
 
 
 def open_bus_from_config(cfg: Config) -> can.BusABC:

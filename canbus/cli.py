@@ -5,8 +5,9 @@ import argparse
 import asyncio
 import logging
 import signal
+import sys
 
-from canbus.hub import serve_hub
+from canbus.hub import CanHub, serve_hub
 from seaslug.config import load_config
 
 
@@ -22,14 +23,15 @@ async def _serve(host: str, port: int, channel: str) -> None:
     loop = asyncio.get_running_loop()
     for signum in (signal.SIGINT, signal.SIGTERM):
         loop.add_signal_handler(signum, stop.set)
-    server = await serve_hub(host, port, channel)
+    hub = CanHub(channel)
+    server = await serve_hub(host, port, channel, hub)
     bound = server.sockets[0].getsockname()
     print(f"can-hub: serving channel {channel} on {bound[0]}:{bound[1]}", flush=True)
     await stop.wait()
     server.close()
-    server.hub.disconnect_all()
+    hub.disconnect_all()
     await server.wait_closed()
-    stats = server.hub.stats
+    stats = hub.stats
     print(f"can-hub: stopped after {stats.frames_in} frames in, {stats.frames_out} out, "
           f"refused {dict(stats.refused)}", flush=True)
 
@@ -39,6 +41,6 @@ def run(args: argparse.Namespace) -> int:
     try:
         asyncio.run(_serve(args.host, args.port, args.channel))
     except OSError as exc:
-        print(f"can-hub: cannot listen on {args.host}:{args.port}: {exc.strerror or exc}")
+        print(f"can-hub: cannot listen on {args.host}:{args.port}: {exc.strerror or exc}", file=sys.stderr)
         return 1
     return 0

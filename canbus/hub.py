@@ -210,12 +210,16 @@ class CanHub:
                 client.writer.transport.abort()
 
 
-async def serve_hub(host: str = DEFAULT_HOST, port: int = DEFAULT_PORT, channel: str = DEFAULT_CHANNEL) -> asyncio.Server:
-    """Start the hub (listening once this returns); port 0 picks a free port (see server.sockets)."""
-    hub = CanHub(channel)
-    server = await asyncio.start_server(hub.handle, host, port)
-    server.hub = hub  # type: ignore[attr-defined]  # for stats
-    return server
+async def serve_hub(host: str = DEFAULT_HOST, port: int = DEFAULT_PORT, channel: str = DEFAULT_CHANNEL,
+                    hub: CanHub | None = None) -> asyncio.Server:
+    """Start the hub (listening once this returns); port 0 picks a free port (see server.sockets).
+
+    Pass your own `hub` (a CanHub for `channel`) to read its stats or disconnect its clients on stop.
+    """
+    hub = CanHub(channel) if hub is None else hub
+    if hub.channel != channel:
+        raise ValueError(f"hub serves {hub.channel!r}, not {channel!r}")
+    return await asyncio.start_server(hub.handle, host, port)
 
 
 class HubThread:
@@ -226,18 +230,18 @@ class HubThread:
 
     def __init__(self, host: str = DEFAULT_HOST, port: int = 0, channel: str = DEFAULT_CHANNEL) -> None:
         self.host, self.port, self.channel = host, port, channel
+        self.hub = CanHub(channel)
         self._loop = asyncio.new_event_loop()
         self._thread = threading.Thread(target=self._loop.run_forever, name="can-hub", daemon=True)
         self._server: asyncio.Server | None = None
 
     @property
     def stats(self) -> HubStats:
-        assert self._server is not None
-        return self._server.hub.stats  # type: ignore[attr-defined]
+        return self.hub.stats
 
     def start(self) -> "HubThread":
         self._thread.start()
-        future = asyncio.run_coroutine_threadsafe(serve_hub(self.host, self.port, self.channel), self._loop)
+        future = asyncio.run_coroutine_threadsafe(serve_hub(self.host, self.port, self.channel, self.hub), self._loop)
         self._server = future.result(timeout=10)
         self.port = self._server.sockets[0].getsockname()[1]
         return self
@@ -246,7 +250,7 @@ class HubThread:
         async def close() -> None:
             assert self._server is not None
             self._server.close()
-            self._server.hub.disconnect_all()  # type: ignore[attr-defined]
+            self.hub.disconnect_all()
             await self._server.wait_closed()
 
         if self._server is not None:

@@ -9,6 +9,7 @@ PGN 127173 (not in canboat) goes through `canbus.dc_source`.
 """
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
@@ -16,7 +17,6 @@ from functools import cache
 
 import can
 from nmea2000 import NMEA2000Decoder, NMEA2000Field, NMEA2000Message, backend, create_encoder
-from nmea2000.consts import FieldTypes
 from nmea2000.input_formats import N2KFormat
 
 from canbus import dc_source
@@ -33,10 +33,10 @@ DEFAULT_PRIORITY: dict[int, int] = {
 }
 
 BROADCAST = 255
-_RAW_CODE_TYPES = {FieldTypes.LOOKUP, FieldTypes.INDIRECT_LOOKUP, FieldTypes.BITLOOKUP,
-                   FieldTypes.DYNAMIC_FIELD_KEY, FieldTypes.TIME, FieldTypes.DATE}
-_RAW_CODE_FIELD_TYPES = {"LOOKUP", "INDIRECT_LOOKUP", "BITLOOKUP", "DYNAMIC_FIELD_KEY"}
-_SKIPPED_TYPES = {FieldTypes.RESERVED, FieldTypes.SPARE}
+# canboat field types, by name: lookups travel as their integer codes, time/date as canboat's raw numbers
+_LOOKUP_TYPES = {"LOOKUP", "INDIRECT_LOOKUP", "BITLOOKUP", "DYNAMIC_FIELD_KEY"}
+_RAW_VALUE_TYPES = _LOOKUP_TYPES | {"TIME", "DATE"}
+_RESERVED_TYPES = {"RESERVED", "SPARE"}
 
 
 class N2kEncodeError(ValueError):
@@ -55,7 +55,7 @@ def field_ids(pgn: int) -> list[str]:
     """The data field ids of `pgn` (reserved fields excluded)."""
     if pgn == dc_source.PGN:
         return list(dc_source.FIELDS)
-    return [f.id for f in _definition(pgn).fields if f.field_type not in ("RESERVED", "SPARE")]
+    return [f.id for f in _definition(pgn).fields if f.field_type not in _RESERVED_TYPES]
 
 
 def pgn_name(pgn: int) -> str:
@@ -85,8 +85,9 @@ def _check_header(pgn: int, source: int, priority: int, destination: int) -> Non
         raise N2kEncodeError(f"PGN {pgn} is not one SeaSlug uses {SUPPORTED_PGNS}")
 
 
+# Module-wide codecs: the encoder and the 127173 counter only hold the rolling fast-packet sequence id.
 _encoder = create_encoder(N2KFormat.PYTHON_CAN, units="si")
-_dc_source_sequence = 0
+_dc_source_sequences = itertools.cycle(range(8))
 
 
 def encode_pgn(
@@ -109,7 +110,7 @@ def encode_pgn(
     for field_id, value in fields.items():
         if _is_missing(value):
             continue  # canboat writes "not available"
-        if types[field_id] in _RAW_CODE_FIELD_TYPES and isinstance(value, int):
+        if types[field_id] in _LOOKUP_TYPES and isinstance(value, int):
             message_fields.append(NMEA2000Field(id=field_id, raw_value=value))
         else:
             message_fields.append(NMEA2000Field(id=field_id, value=value))
@@ -125,13 +126,11 @@ def encode_pgn(
 
 
 def _encode_dc_source(fields, source: int, priority: int, destination: int) -> list[can.Message]:
-    global _dc_source_sequence
     try:
         payload = dc_source.encode_payload(fields)
     except dc_source.DcSourceError as exc:
         raise N2kEncodeError(str(exc)) from exc
-    frames = fragment(payload, _dc_source_sequence)
-    _dc_source_sequence = (_dc_source_sequence + 1) % 8
+    frames = fragment(payload, next(_dc_source_sequences))
     arbitration_id = can_id(priority, pgn=dc_source.PGN, source=source, destination=destination)
     return [can.Message(arbitration_id=arbitration_id, is_extended_id=True, data=data) for data in frames]
 
@@ -151,9 +150,9 @@ class DecodedPgn:
 def _plain_fields(message: NMEA2000Message) -> dict[str, float | int | None]:
     plain: dict[str, float | int | None] = {}
     for f in message.fields:
-        if f.type in _SKIPPED_TYPES:
+        if f.type.name in _RESERVED_TYPES:
             continue
-        plain[f.id] = f.raw_value if f.type in _RAW_CODE_TYPES else f.value
+        plain[f.id] = f.raw_value if f.type.name in _RAW_VALUE_TYPES else f.value
     return plain
 
 

@@ -171,3 +171,10 @@ def test_only_the_socketcand_partial_read_warning_is_silenced(caplog):
         client_log.warning("Got incomplete message => waiting for more data")
         client_log.warning("Bad data: No opening < found => discarding entire buffer 'x'")
     assert [r.getMessage()[:8] for r in caplog.records] == ["Bad data"]
+
+
+def test_open_bus_fails_fast_without_a_hub():
+    with HubThread() as hub:
+        port = hub.port
+    with pytest.raises(CanBusUnavailable, match=f"no CAN hub listening on 127.0.0.1:{port}"):
+        open_bus("socketcand", "can0", host="127.0.0.1", port=port)
