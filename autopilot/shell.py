@@ -26,6 +26,10 @@ MAX_FRAMES_PER_STEP = 2000  # a flooded bus must not starve the control step
 class MavlinkPort(Protocol):
     """What the shell needs of the link layer (gcs_bridge)."""
 
+    async def collect(self) -> None:
+        async for received in self.link:
+            self.items.append((received.message, received.peer))
+
     def receive_pending(self) -> list[tuple[object, object]]:
         """Messages received since the last call, with the peer each came from."""
 
@@ -114,3 +118,70 @@ class AutopilotShell:
             self.timing.record(finished - started, started - schedule.due())
             schedule.advance(finished)
         return self.timing
+
+
+class _LinkInbox:
+    """Buffers what the link layer delivers between two control steps."""
+
+    def __init__(self, link) -> None:
+        self.link = link
+        self.items: list[tuple[object, object]] = []
+
+    async def collect(self) -> None:
+        async for received in self.link:
+            self.items.append((received.message, received.peer))
+
+    def receive_pending(self) -> list[tuple[object, object]]:
+        items, self.items = self.items, []
+        return items
+
+    def send(self, msg: object, peer: object | None = None) -> None:
+        self.link.send(msg, peer)
+
+
+async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None) -> TimingStats:
+    """Run the autopilot service described by `cfg` (a `seaslug.config.Config`) until `stop` is set."""
+    from autopilot.core import AutopilotCore
+    from autopilot.mavlink import MavlinkServices
+    from autopilot.params import ParameterStore
+    from canbus.bus import open_bus_from_config
+    from gcs_bridge.link import MavlinkLink, signing_key_from_hex
+
+    vehicle, mavlink_cfg = cfg.section("vehicle"), cfg.section("mavlink")
+    params = ParameterStore()
+    params_path = cfg.path("parameters", "storage")
+    if params_path is not None:
+        for problem in params.load(params_path):
+            log.warning("parameters: %s", problem)
+    core = AutopilotCore(params)
+    services = MavlinkServices(core, system_id=vehicle["system_id"], component_id=vehicle["component_id"],
+                               profile=mavlink_cfg["profile"], telemetry=mavlink_cfg["telemetry"])
+    link = MavlinkLink(mavlink_cfg["endpoints"], system_id=vehicle["system_id"],
+                       component_id=vehicle["component_id"],
+                       signing_key=signing_key_from_hex(mavlink_cfg["signing_key"]))
+    bus = bus or open_bus_from_config(cfg)
+    inbox = _LinkInbox(link)
+
+    def deliver(item) -> None:
+        inbox.send(item.msg, item.to)
+
+    def save_parameters(_t: float) -> None:
+        if params_path is not None and services.take_save_request():
+            result = params.save(params_path)
+            if not result.accepted:
+                log.error("parameters not saved: %s", result.reason)
+
+    shell = AutopilotShell(core, services, bus, inbox, deliver, after_step=save_parameters)
+    await link.open()
+    collector = asyncio.create_task(inbox.collect())
+    log.info("autopilot running: CAN %s, MAVLink %s", cfg.section("can")["interface"],
+             ", ".join(mavlink_cfg["endpoints"]))
+    try:
+        return await shell.run(stop)
+    finally:
+        collector.cancel()
+        await link.close()
+        bus.shutdown()
+        summary = shell.timing.summary()
+        log.info("control loop: %d steps, compute p99 %.3f ms, lateness p99 %.3f ms",
+                 summary["steps"], summary["compute_p99_ms"], summary["lateness_p99_ms"])
