@@ -47,6 +47,10 @@ def _sentinels(name: str) -> dict[str, int]:
     }
 
 
+def _raw(message, signal_name: str, value: float | int) -> int | float:
+    return message.get_signal_by_name(signal_name).conversion.scaled_to_raw(value)
+
+
 def message_names() -> list[str]:
     return [message.name for message in database().messages]
 
@@ -72,6 +76,8 @@ def encode_custom(name: str, **signals: float | int | None) -> can.Message:
             values[signal_name] = conversion.raw_to_scaled(sentinels[signal_name], decode_choices=False)
         elif value != value:  # NaN
             raise CanEncodeError(f"{name}.{signal_name} is NaN")
+        elif signal_name in sentinels and _raw(message, signal_name, value) == sentinels[signal_name]:
+            raise CanEncodeError(f"{name}.{signal_name} = {value} would be read as 'not available'; send None")
         else:
             values[signal_name] = value
     try:

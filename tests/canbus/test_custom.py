@@ -3,8 +3,10 @@ import math
 
 import can
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from canbus.custom import CanDecodeError, CanEncodeError, decode_custom, encode_custom, message_names
+from canbus.custom import CanDecodeError, CanEncodeError, database, decode_custom, encode_custom, message_names
 
 # (name, id, data hex, SI values); each hex string is derived in the comment beside it.
 GOLDEN = [
@@ -99,8 +101,35 @@ def test_decode_refuses_with_reason(msg, reason):
     ("IMU_DATA", dict(yaw=float("nan"), pitch=0.0, roll=0.0), "NaN"),
     ("IMU_DATA", dict(yaw=None, pitch=0.0, roll=0.0), "None cannot be sent"),
     ("RUDDER_SET_TX_RATE", dict(angle_rate=256, details_rate=1), "angle_rate"),
+    ("NODE_STATUS", dict(node_id=1, cpu_load=10, temperature=20, voltage=25.5, status=0, errors=0),
+     "voltage = 25.5 would be read as 'not available'"),
+    ("NODE_STATUS", dict(node_id=1, cpu_load=10, temperature=127, voltage=12.0, status=0, errors=0),
+     "temperature = 127 would be read as 'not available'"),
 ])
 def test_encode_refuses_with_reason(name, signals, needle):
     with pytest.raises(CanEncodeError) as info:
         encode_custom(name, **signals)
     assert needle in str(info.value)
+
+
+def _signal_values(message):
+    """Hypothesis strategy of in-range SI values for every signal of a DBC message (sentinels excluded)."""
+    strategies = {}
+    for signal in message.signals:
+        sentinel_raws = {int(raw) for raw in (signal.choices or {})}
+        low, high = signal.conversion.scaled_to_raw(signal.minimum), signal.conversion.scaled_to_raw(signal.maximum)
+        raw = st.integers(int(round(low)), int(round(high))).filter(lambda r, bad=sentinel_raws: r not in bad)
+        strategies[signal.name] = raw.map(lambda r, c=signal.conversion: c.raw_to_scaled(r, decode_choices=False))
+    return st.fixed_dictionaries(strategies)
+
+
+@pytest.mark.parametrize("name", message_names())
+def test_any_in_range_values_round_trip_exactly(name):
+    @settings(max_examples=40, deadline=None)
+    @given(_signal_values(database().get_message_by_name(name)))
+    def round_trip(values):
+        decoded_name, fields = decode_custom(encode_custom(name, **values))
+        assert decoded_name == name
+        assert fields == pytest.approx(values)
+
+    round_trip()
