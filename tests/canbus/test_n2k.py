@@ -2,6 +2,8 @@
 field layout (all fields little-endian). Reserved bits are written as canboat writes them: all ones."""
 import can
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from canbus.n2k import DEFAULT_PRIORITY, SUPPORTED_PGNS, N2kEncodeError, N2kReceiver, can_id, encode_pgn
 
@@ -178,3 +180,26 @@ def test_explicit_priority_and_destination_in_the_id():
     assert frame.arbitration_id == 0x19F10D02
     # 59904 ISO request is PDU1 (PF 0xea < 240): the destination replaces the PS byte
     assert can_id(6, 59904, 1, destination=0x22) == 0x18EA2201
+
+
+ROUND_TRIP_CASES = [
+    # (pgn, {field: (low, high, resolution)}) ranges well inside canboat's, resolutions from its database
+    (127245, dict(angleOrder=(-3.0, 3.0, 1e-4), position=(-3.0, 3.0, 1e-4))),
+    (129025, dict(latitude=(-90.0, 90.0, 1e-7), longitude=(-180.0, 180.0, 1e-7))),
+    (129026, dict(cog=(0.0, 6.28, 1e-4), sog=(0.0, 600.0, 1e-2))),
+    (130306, dict(windSpeed=(0.0, 600.0, 1e-2), windAngle=(0.0, 6.28, 1e-4))),
+    (127508, dict(voltage=(0.0, 300.0, 1e-2), current=(-3000.0, 3000.0, 1e-1))),
+]
+
+
+@pytest.mark.parametrize("pgn,ranges", ROUND_TRIP_CASES, ids=[str(c[0]) for c in ROUND_TRIP_CASES])
+def test_values_round_trip_within_half_a_step(pgn, ranges):
+    @settings(max_examples=40, deadline=None)
+    @given(st.fixed_dictionaries({k: st.floats(lo, hi) for k, (lo, hi, _) in ranges.items()}))
+    def round_trip(values):
+        receiver = N2kReceiver()
+        (decoded,) = [d for d in (receiver.feed(f) for f in encode_pgn(pgn, values, source=7)) if d]
+        for key, value in values.items():
+            assert abs(decoded.fields[key] - value) <= ranges[key][2] / 2 + 1e-9, key
+
+    round_trip()
