@@ -137,7 +137,8 @@ def test_open_bus_from_config_uses_the_sitl_hub_for_socketcand():
     bus.shutdown()
 
 
-def test_can_hub_command_serves_until_sigterm_and_exits_zero():
+@pytest.mark.parametrize("stop_signal", [signal.SIGTERM, signal.SIGINT])
+def test_can_hub_command_serves_until_signalled_and_exits_zero(stop_signal):
     hub = subprocess.Popen([sys.executable, "-m", "seaslug.cli", "can-hub", "--port", "0"],
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
@@ -151,7 +152,7 @@ def test_can_hub_command_serves_until_sigterm_and_exits_zero():
         b.send(can.Message(arbitration_id=0x102, is_extended_id=False, data=bytes(6)))
         msg = a.recv(5)
         assert (msg.arbitration_id, bytes(msg.data)) == (0x102, bytes(6))
-        hub.send_signal(signal.SIGTERM)
+        hub.send_signal(stop_signal)
         out, _ = hub.communicate(timeout=10)
         assert hub.returncode == 0
         assert "can-hub: stopped after 2 frames in" in out
