@@ -1,0 +1,316 @@
+"""Telemetry streams: messages built from the core's `VehicleSnapshot` alone, scheduled per stream set.
+
+Stream sets (Hz per message; `bench_streams.py` prints the measured byte rate of each):
+- "radio": sized for a 57600-baud SiK radio (5760 B/s raw, about 3-4 kB/s usable after ECC and
+  duty cycle, anchors A3). The budget is 1.5 kB/s for streams, leaving the rest for parameter and
+  mission transfers, STATUSTEXT and the uplink (QGC's joystick alone is about 0.8 kB/s).
+- "satellite": for a 1200 bit/s modem (150 B/s, thesis future work 5): position, status and
+  navigation progress only, slow, within 100 B/s including HEARTBEAT so commands still fit.
+- "full": everything at the rates QGC's ArduPilot plugin asks for (loopback / SITL).
+The SeaSlug dialect messages keep the firmware's ground-station rates (firmware_facts §4.1) in "radio".
+SET_MESSAGE_INTERVAL and REQUEST_DATA_STREAM change the rates at run time; REQUEST_MESSAGE sends one.
+"""
+from __future__ import annotations
+
+import math
+from typing import Any, Callable
+
+from autopilot.api import Mode, VehicleSnapshot
+from mavlink_dialect import units
+
+from .context import SEVERITY_WARNING, Outgoing, ServiceContext
+
+UINT16_UNKNOWN = 65535
+INT16_UNKNOWN = 32767
+
+# health key -> SYS_STATUS sensor bits it stands for
+SENSOR_BITS = {
+    "imu": ("MAV_SYS_STATUS_SENSOR_3D_GYRO", "MAV_SYS_STATUS_SENSOR_3D_ACCEL", "MAV_SYS_STATUS_SENSOR_3D_MAG"),
+    "gps": ("MAV_SYS_STATUS_SENSOR_GPS",),
+    "rudder": ("MAV_SYS_STATUS_SENSOR_MOTOR_OUTPUTS",),
+    "prop": ("MAV_SYS_STATUS_SENSOR_PROPULSION",),
+    "power": ("MAV_SYS_STATUS_SENSOR_BATTERY",),
+    "rc": ("MAV_SYS_STATUS_SENSOR_RC_RECEIVER",),
+}
+CONTROL_BITS = ("MAV_SYS_STATUS_SENSOR_YAW_POSITION", "MAV_SYS_STATUS_SENSOR_XY_POSITION_CONTROL")
+
+# message name -> Hz, per stream set. HEARTBEAT and CURRENT_MODE come from the identity service.
+STREAM_SETS: dict[str, dict[str, float]] = {
+    "radio": {
+        "SYS_STATUS": 1, "GPS_RAW_INT": 2, "GLOBAL_POSITION_INT": 4, "ATTITUDE": 4, "VFR_HUD": 4,
+        "NAV_CONTROLLER_OUTPUT": 2, "MISSION_CURRENT": 1, "HOME_POSITION": 0.2, "BATTERY_STATUS": 0.5,
+        "SYSTEM_TIME": 1, "EXTENDED_SYS_STATE": 1,
+        "MAIN_POWER": 2, "WSO100": 1, "DST800": 1, "BASIC_STATE2": 1,
+    },
+    "satellite": {
+        "GLOBAL_POSITION_INT": 0.2, "SYS_STATUS": 0.1, "NAV_CONTROLLER_OUTPUT": 0.1,
+        "MISSION_CURRENT": 0.1, "BATTERY_STATUS": 0.05, "VFR_HUD": 0.1,
+    },
+    "full": {
+        "SYS_STATUS": 2, "GPS_RAW_INT": 5, "GLOBAL_POSITION_INT": 5, "ATTITUDE": 10, "VFR_HUD": 10,
+        "NAV_CONTROLLER_OUTPUT": 2, "MISSION_CURRENT": 1, "HOME_POSITION": 0.5, "BATTERY_STATUS": 1,
+        "SYSTEM_TIME": 1, "EXTENDED_SYS_STATE": 1,
+        "MAIN_POWER": 2, "WSO100": 1, "DST800": 1, "BASIC_STATE2": 1,
+    },
+}
+
+# REQUEST_DATA_STREAM (ArduPilot's grouping, which QGC's APM plugin uses) -> messages
+DATA_STREAMS: dict[str, tuple[str, ...]] = {
+    "MAV_DATA_STREAM_EXTENDED_STATUS": ("SYS_STATUS", "GPS_RAW_INT", "NAV_CONTROLLER_OUTPUT", "MISSION_CURRENT"),
+    "MAV_DATA_STREAM_POSITION": ("GLOBAL_POSITION_INT",),
+    "MAV_DATA_STREAM_EXTRA1": ("ATTITUDE",),
+    "MAV_DATA_STREAM_EXTRA2": ("VFR_HUD",),
+    "MAV_DATA_STREAM_EXTRA3": ("BATTERY_STATUS", "SYSTEM_TIME", "EXTENDED_SYS_STATE", "HOME_POSITION"),
+    "MAV_DATA_STREAM_RAW_SENSORS": ("MAIN_POWER", "WSO100", "DST800"),
+    "MAV_DATA_STREAM_RAW_CONTROLLER": ("BASIC_STATE2",),
+}
+
+
+def _finite(value: float, default: float = 0.0) -> float:
+    return value if math.isfinite(value) else default
+
+
+def _deg_e7(value: float, limit: float) -> int:
+    return round(value * 1e7) if math.isfinite(value) and abs(value) <= limit else 0
+
+
+def _cdeg(angle_rad: float) -> int:
+    """0..35999 centidegrees, UINT16_MAX when unknown."""
+    if not math.isfinite(angle_rad):
+        return UINT16_UNKNOWN
+    return round(math.degrees(angle_rad) * 100) % 36000
+
+
+def _wrap_pi(angle: float) -> float:
+    return math.remainder(angle, math.tau) if math.isfinite(angle) else 0.0
+
+
+def _milli(value: float, limit: int = UINT16_UNKNOWN - 1) -> int:
+    """Volts/amps -> mV/mA uint16, UINT16_MAX when unknown or out of range."""
+    if not math.isfinite(value) or value < 0 or value * 1000 > limit:
+        return UINT16_UNKNOWN
+    return round(value * 1000)
+
+
+class TelemetryService:
+    def __init__(self, ctx: ServiceContext, stream_set: str) -> None:
+        if stream_set not in STREAM_SETS:
+            raise ValueError(f"unknown telemetry stream set {stream_set!r}; choose one of {sorted(STREAM_SETS)}")
+        self.ctx = ctx
+        self.builders: dict[str, Callable[[VehicleSnapshot], list[Any]]] = {
+            "SYS_STATUS": self._sys_status, "GPS_RAW_INT": self._gps_raw_int,
+            "GLOBAL_POSITION_INT": self._global_position_int, "ATTITUDE": self._attitude,
+            "VFR_HUD": self._vfr_hud, "NAV_CONTROLLER_OUTPUT": self._nav_controller_output,
+            "MISSION_CURRENT": self._mission_current, "HOME_POSITION": self._home_position,
+            "BATTERY_STATUS": self._battery_status, "SYSTEM_TIME": self._system_time,
+            "EXTENDED_SYS_STATE": self._extended_sys_state, "MAIN_POWER": self._main_power,
+            "WSO100": self._wso100, "DST800": self._dst800, "BASIC_STATE2": self._basic_state2,
+        }
+        self.ids = {getattr(ctx.mavlink, f"MAVLINK_MSG_ID_{name}"): name for name in self.builders}
+        self.default_intervals = {name: 1.0 / hz for name, hz in STREAM_SETS[stream_set].items()}
+        self.intervals: dict[str, float] = dict(self.default_intervals)  # seconds; absent = off
+        self._next_due: dict[str, float] = {}
+
+    # --- rates ---
+    def set_interval(self, name: str, interval_s: float | None) -> None:
+        """None = off; otherwise seconds between messages. Takes effect from the next tick."""
+        if interval_s is None:
+            self.intervals.pop(name, None)
+        else:
+            self.intervals[name] = interval_s
+        self._next_due.pop(name, None)
+
+    def reset_interval(self, name: str) -> None:
+        self.set_interval(name, self.default_intervals.get(name))
+
+    def interval_us(self, name: str) -> int:
+        """MESSAGE_INTERVAL.interval_us: -1 off."""
+        interval = self.intervals.get(name)
+        return -1 if interval is None else round(interval * 1e6)
+
+    def handle_request_data_stream(self, t: float, msg: Any, peer: Any) -> list[Outgoing]:
+        """Legacy REQUEST_DATA_STREAM (QGC's ArduPilot plugin): set a group's rate; no reply exists."""
+        if not self.ctx.addressed_to_us(msg.target_system, msg.target_component):
+            return []
+        m = self.ctx.mavlink
+        if msg.req_stream_id == m.MAV_DATA_STREAM_ALL:
+            names = [name for group in DATA_STREAMS.values() for name in group]
+        else:
+            group = next((names for key, names in DATA_STREAMS.items() if getattr(m, key) == msg.req_stream_id), None)
+            if group is None:
+                return self.ctx.statustext(f"Data stream {msg.req_stream_id} does not exist", SEVERITY_WARNING, peer)
+            names = list(group)
+        for name in names:
+            if msg.start_stop and msg.req_message_rate > 0:
+                self.set_interval(name, max(1.0 / msg.req_message_rate, 0.01))  # no faster than the tick
+            else:
+                self.set_interval(name, None)
+        return []
+
+    def build(self, name: str, snap: VehicleSnapshot) -> list[Any]:
+        return self.builders[name](snap)
+
+    def tick(self, t: float, snap: VehicleSnapshot) -> list[Outgoing]:
+        out: list[Outgoing] = []
+        for slot, (name, interval) in enumerate(self.intervals.items()):
+            due = self._next_due.get(name)
+            if due is None:
+                # Spread first sends over the first 0.1 s so the streams do not burst together.
+                self._next_due[name] = t + 0.005 * (slot % 20)
+                continue
+            if t + 1e-9 >= due:
+                out.extend(Outgoing(msg) for msg in self.build(name, snap))
+                # Keep the phase but never queue up a backlog after a stall.
+                self._next_due[name] = max(due + interval, t + interval / 2)
+        return out
+
+    # --- builders ---
+    def _sys_status(self, snap: VehicleSnapshot) -> list[Any]:
+        m = self.ctx.mavlink
+        present = enabled = health = 0
+        for key, bit_names in SENSOR_BITS.items():
+            bits = 0
+            for bit_name in bit_names:
+                bits |= getattr(m, bit_name)
+            state = snap.health.get(key)
+            present |= bits
+            if state is not None and state.enabled:
+                enabled |= bits
+                if state.active:
+                    health |= bits
+        control = 0
+        for bit_name in CONTROL_BITS:
+            control |= getattr(m, bit_name)
+        present |= control | m.MAV_SYS_STATUS_AHRS | m.MAV_SYS_STATUS_PREARM_CHECK
+        if snap.mode in (Mode.AUTO, Mode.RETURN):
+            enabled |= control
+        if snap.mode is not Mode.FAULT:
+            health |= control | m.MAV_SYS_STATUS_PREARM_CHECK
+        enabled |= m.MAV_SYS_STATUS_AHRS | m.MAV_SYS_STATUS_PREARM_CHECK
+        if snap.position_fix:
+            health |= m.MAV_SYS_STATUS_AHRS
+        bank = snap.batteries[0] if snap.batteries else None
+        voltage = _milli(bank.voltage_v) if bank else UINT16_UNKNOWN
+        current = round(bank.current_a * 100) if bank and math.isfinite(bank.current_a) else -1
+        remaining = self._percent(bank.remaining_fraction) if bank else -1
+        return [self.ctx.mav.sys_status_encode(present, enabled, health, 0, voltage, current, remaining,
+                                               0, 0, 0, 0, 0, 0)]
+
+    @staticmethod
+    def _percent(fraction: float) -> int:
+        return round(min(max(fraction, 0.0), 1.0) * 100) if math.isfinite(fraction) else -1
+
+    def _gps_raw_int(self, snap: VehicleSnapshot) -> list[Any]:
+        hdop = round(snap.hdop * 100) if math.isfinite(snap.hdop) and 0 <= snap.hdop < 655 else UINT16_UNKNOWN
+        speed = snap.ground_speed_mps
+        vel = round(speed * 100) if math.isfinite(speed) and 0 <= speed < 655 else UINT16_UNKNOWN
+        return [self.ctx.mav.gps_raw_int_encode(
+            round(snap.t * 1e6), snap.gps_fix_type, _deg_e7(snap.lat_deg, 90), _deg_e7(snap.lon_deg, 180), 0,
+            hdop, UINT16_UNKNOWN, vel, _cdeg(snap.course_rad), min(max(snap.satellites, 0), 254))]
+
+    def _global_position_int(self, snap: VehicleSnapshot) -> list[Any]:
+        if not snap.position_fix:
+            return []  # lat/lon 0,0 would put the boat off Nigeria; say nothing until there is a fix
+        speed, course = _finite(snap.ground_speed_mps), _finite(snap.course_rad)
+        return [self.ctx.mav.global_position_int_encode(
+            round(snap.t * 1000), units.lat_to_e7(snap.lat_deg), units.lon_to_e7(snap.lon_deg), 0, 0,
+            round(speed * math.cos(course) * 100), round(speed * math.sin(course) * 100), 0,
+            _cdeg(snap.heading_rad))]
+
+    def _attitude(self, snap: VehicleSnapshot) -> list[Any]:
+        p, q, r = (_finite(rate) for rate in snap.body_rates_rps)
+        return [self.ctx.mav.attitude_encode(round(snap.t * 1000), _finite(snap.roll_rad), _finite(snap.pitch_rad),
+                                             _wrap_pi(snap.heading_rad), p, q, r)]
+
+    def _vfr_hud(self, snap: VehicleSnapshot) -> list[Any]:
+        heading = _cdeg(snap.heading_rad)
+        return [self.ctx.mav.vfr_hud_encode(
+            _finite(snap.water_speed_mps), _finite(snap.ground_speed_mps), 0 if heading == UINT16_UNKNOWN else heading // 100,
+            round(min(abs(_finite(snap.throttle_command)), 1.0) * 100), 0.0, 0.0)]
+
+    def _nav_controller_output(self, snap: VehicleSnapshot) -> list[Any]:
+        bearing = round(math.degrees(_wrap_pi(snap.target_bearing_rad)))
+        distance = snap.distance_to_waypoint_m
+        wp_dist = min(round(distance), UINT16_UNKNOWN) if math.isfinite(distance) and distance >= 0 else 0
+        speed_error = snap.speed_setpoint_mps - snap.water_speed_mps
+        return [self.ctx.mav.nav_controller_output_encode(
+            0.0, 0.0, bearing, bearing, wp_dist, 0.0, _finite(speed_error), _finite(snap.crosstrack_m))]
+
+    def _mission_current(self, snap: VehicleSnapshot) -> list[Any]:
+        return [self.mission_current(snap)]
+
+    def mission_current(self, snap: VehicleSnapshot) -> Any:
+        m = self.ctx.mavlink
+        offset = self.ctx.profile.mission_seq_offset
+        if snap.mission_count == 0:
+            state = m.MISSION_STATE_NO_MISSION
+        elif snap.mode is Mode.AUTO:
+            state = m.MISSION_STATE_ACTIVE
+        elif snap.mission_current < 0:
+            state = m.MISSION_STATE_NOT_STARTED
+        else:
+            state = m.MISSION_STATE_PAUSED
+        seq = max(snap.mission_current, 0) + offset if snap.mission_count else 0
+        return self.ctx.mav.mission_current_encode(seq, snap.mission_count + offset, state,
+                                                   1 if snap.mode is Mode.AUTO else 0)
+
+    def _home_position(self, snap: VehicleSnapshot) -> list[Any]:
+        if snap.home is None:
+            return []
+        lat, lon = snap.home
+        return [self.ctx.mav.home_position_encode(units.lat_to_e7(lat), units.lon_to_e7(lon), 0, 0.0, 0.0, 0.0,
+                                                  [1.0, 0.0, 0.0, 0.0], 0.0, 0.0, 0.0, round(snap.t * 1e6))]
+
+    def _battery_status(self, snap: VehicleSnapshot) -> list[Any]:
+        m = self.ctx.mavlink
+        out = []
+        for i, bank in enumerate(snap.batteries):
+            function = m.MAV_BATTERY_FUNCTION_PROPULSION if bank.name == "actuators" else m.MAV_BATTERY_FUNCTION_AVIONICS
+            current = round(bank.current_a * 100) if math.isfinite(bank.current_a) else -1
+            out.append(self.ctx.mav.battery_status_encode(
+                i, function, m.MAV_BATTERY_TYPE_UNKNOWN, INT16_UNKNOWN,
+                [_milli(bank.voltage_v)] + [UINT16_UNKNOWN] * 9, current, -1, -1,
+                self._percent(bank.remaining_fraction)))
+        return out
+
+    def _system_time(self, snap: VehicleSnapshot) -> list[Any]:
+        # The core has no wall clock (functional core rule); 0 = unix time unknown.
+        return [self.ctx.mav.system_time_encode(0, round(snap.t * 1000))]
+
+    def _extended_sys_state(self, snap: VehicleSnapshot) -> list[Any]:
+        m = self.ctx.mavlink
+        underway = snap.actuators_enabled and _finite(snap.ground_speed_mps) > 0.3
+        state = m.MAV_LANDED_STATE_IN_AIR if underway else m.MAV_LANDED_STATE_ON_GROUND
+        return [self.ctx.mav.extended_sys_state_encode(m.MAV_VTOL_STATE_UNDEFINED, state)]
+
+    def _main_power(self, snap: VehicleSnapshot) -> list[Any]:
+        banks = {bank.name: bank for bank in snap.batteries}
+        electronics, actuators = banks.get("electronics"), banks.get("actuators")
+
+        def vi(bank):
+            return (_milli(bank.voltage_v), _milli(bank.current_a)) if bank else (UINT16_UNKNOWN, UINT16_UNKNOWN)
+
+        # The solar charger reading is not part of the core snapshot: reported unknown.
+        return [self.ctx.mav.main_power_encode(*vi(electronics), *vi(actuators), UINT16_UNKNOWN, UINT16_UNKNOWN)]
+
+    def _wso100(self, snap: VehicleSnapshot) -> list[Any]:
+        return [self.ctx.mav.wso100_encode(snap.wind_speed_mps, snap.wind_direction_rad, math.nan, math.nan, math.nan)]
+
+    def _dst800(self, snap: VehicleSnapshot) -> list[Any]:
+        return [self.ctx.mav.dst800_encode(snap.water_speed_mps, snap.water_temp_c, snap.water_depth_m)]
+
+    def _basic_state2(self, snap: VehicleSnapshot) -> list[Any]:
+        """Each source's command is the muxed one while that source is in force, NaN/0 otherwise."""
+        rudder_mrad = snap.rudder_command_rad * 1000
+        throttle = round(max(-1.0, min(1.0, _finite(snap.throttle_command))) * 1023)
+        auto = snap.mode in (Mode.AUTO, Mode.RETURN) and not snap.rc_override
+        primary = snap.mode is Mode.MANUAL and not snap.rc_override
+        secondary = snap.rc_override
+        north, east = snap.aim_point_ne
+        l2 = ((north - snap.north_m) * 1000, (east - snap.east_m) * 1000)
+        rpm = round(snap.prop_rpm) if math.isfinite(snap.prop_rpm) and abs(snap.prop_rpm) < INT16_UNKNOWN else 0
+        return [self.ctx.mav.basic_state2_encode(
+            rudder_mrad if auto else math.nan, rudder_mrad if primary else math.nan,
+            rudder_mrad if secondary else math.nan, rudder_mrad, snap.rudder_angle_rad,
+            throttle if auto else 0, throttle if primary else 0, throttle if secondary else 0, throttle,
+            rpm, snap.lateral_accel_cmd, *l2)]
