@@ -24,7 +24,7 @@ class Gps200Node:
         self.latest_latlon: tuple[float | None, float | None] = (None, None)
         self.sid = 0
         self.solution_schedule = RateSchedule(4.0, phase_ticks=3)
-        self.position_schedule = RateSchedule(5.0, phase_ticks=4)
+        self.position_schedule = RateSchedule(5.0, phase_ticks=3)   # coincides with a solution once a second
         self.dop_schedule = RateSchedule(10.0, phase_ticks=5)
         self.second_schedule = RateSchedule(1.0, phase_ticks=6)
 
