@@ -1,6 +1,7 @@
 """Actuator orders on CAN: 127245 rudder order, ACS300 0x300 + 0x301 throttle, 0x081 rudder calibration.
 
-Policy: an order is sent when its encoded value changes, when `force` is given (mode change, the RC
+Policy: an order is sent when its value changes (the rudder by RUDDER_RESEND_RAD, or to exactly
+centre; the throttle by one count), when `force` is given (mode change, the RC
 node letting go) and otherwise refreshed once per REFRESH_S so a node that restarted learns it again.
 `None` means "not commanding this actuator" and sends nothing (Fault after centring, RC override).
 """
@@ -18,6 +19,9 @@ PGN_RUDDER = 127245
 THROTTLE_FULL_SCALE = 1000   # ACS300 current command at full throttle (firmware's autonomous value)
 RUDDER_ORDER_RESOLUTION = 1e-4  # rad per count of 127245's angle order
 REFRESH_S = 1.0
+# A new rudder order goes out when it differs from the last one sent by at least this: finer than the
+# stepper's 0.2 deg resolution, so nothing is lost, and the order is not re-sent for every 1e-4 rad.
+RUDDER_RESEND_RAD = 0.002
 UNSENT = -(1 << 31)
 
 
@@ -62,7 +66,8 @@ class ActuatorOutput:
     def frames(self, t: float, rudder_rad: float | None, throttle: float | None, out: list[can.Message]) -> None:
         if rudder_rad is not None:
             counts = int(round(rudder_rad / RUDDER_ORDER_RESOLUTION))
-            if counts != self.rudder_counts or t - self.rudder_sent_t >= REFRESH_S:
+            if abs(counts - self.rudder_counts) * RUDDER_ORDER_RESOLUTION >= RUDDER_RESEND_RAD or (
+                    counts != self.rudder_counts and counts == 0) or t - self.rudder_sent_t >= REFRESH_S:
                 out.extend(rudder_order_frames(counts * RUDDER_ORDER_RESOLUTION))
                 self.rudder_counts, self.rudder_sent_t = counts, t
         if throttle is not None:

@@ -170,7 +170,7 @@ class AutopilotCore:
             self.yaw_rate = self.yaw_rate_filter.update(self._yaw_rate_raw, low_pass_alpha(g.imu_cutoff, dt))
         if s.gps_fix_new:
             s.gps_fix_new = False
-            self._offer_fix(t, s.lat_deg, s.lon_deg, s.gnss_mode == GNSS_MODE_3D)
+            self._offer_fix(t, s.lat_deg, s.lon_deg, s.gnss_mode == GNSS_MODE_3D, s.gps_fix_repeat)
         if s.sog_mps == s.sog_mps:
             vn, ve = s.sog_mps * math.cos(s.cog_rad), s.sog_mps * math.sin(s.cog_rad)
         else:
@@ -192,7 +192,7 @@ class AutopilotCore:
         self.north, self.east = north, east
         self.position_fix = self.gps_filter.ready and s.gnss_mode in (GNSS_MODE_2D, GNSS_MODE_3D)
 
-    def _offer_fix(self, t: float, lat: float, lon: float, fix_3d: bool) -> None:
+    def _offer_fix(self, t: float, lat: float, lon: float, fix_3d: bool, repeat: bool) -> None:
         verdict = self.gps_filter.offer(t, lat, lon, fix_3d)
         if verdict is not FixVerdict.ACCEPTED:
             if verdict is FixVerdict.SLEW or verdict is FixVerdict.ZERO:
@@ -204,7 +204,10 @@ class AutopilotCore:
             if self.home is None:
                 self.home = (lat, lon)
                 self._event(t, EventKind.INFO, f"Home set to {lat:.7f}, {lon:.7f}", SEVERITY_INFO)
-        self.fix_lat, self.fix_lon, self.last_fix_t = lat, lon, t
+        self.last_fix_t = t
+        if repeat and self.fix_lat == lat and self.fix_lon == lon:
+            return  # keeps the GPS counted as good, but stale data must not pull the estimate back
+        self.fix_lat, self.fix_lon = lat, lon
         self.extrapolator.reset(*self.frame.to_local(lat, lon))
 
     def _reorigin(self, lat0: float, lon0: float) -> None:

@@ -19,7 +19,10 @@ from autopilot.sensing.sensor_state import SensorState
 
 CORE_SUBSYSTEMS = ("gps", "imu", "dst800", "rudder", "prop")
 STALL_THROTTLE = 0.2
+_RUDDER_NODE = int(NodeId.RUDDER)
+_MOTOR_INOPERABLE = int(RudderError.MOTOR_INOPERABLE)
 # Triggers that put the boat in Fault whatever the mode; the others only while navigating.
+_LOST = {name: f"{name} lost" for name in CORE_SUBSYSTEMS}
 ANY_MODE_TRIGGERS = frozenset({"emergency stop", "rudder stalled", "prop stalled"})
 
 
@@ -42,15 +45,18 @@ class FaultMonitor:
 
     def core_missing(self, sensors: SensorState, t: float, timeout: float) -> list[str]:
         """The core subsystems not enabled and active: why Auto cannot be entered."""
-        return [name for name in CORE_SUBSYSTEMS
-                if not (sensors.enabled(name, t, timeout) and sensors.active(name, t, timeout))]
+        seen, valid = sensors.last_seen, sensors.last_valid
+        missing = [name for name in CORE_SUBSYSTEMS if t - seen[name] > timeout or t - valid[name] > timeout]
+        if "rudder" not in missing and sensors.rudder_calibrating:
+            missing.append("rudder")
+        return missing
 
     def triggers(self, t: float, sensors: SensorState, limits: HealthLimits, last_fix_t: float,
                  gcs_last_t: float, estop: bool, rudder_cmd: float | None, throttle_cmd: float | None) -> frozenset[str]:
         missing = self.core_missing(sensors, t, limits.sensor_timeout)
         if len(self.ever_active) < len(CORE_SUBSYSTEMS):
             self.ever_active.update(name for name in CORE_SUBSYSTEMS if name not in missing)
-        active = [f"{name} lost" for name in missing if name in self.ever_active]
+        active = [_LOST[name] for name in missing if name in self.ever_active]
         if sensors.enabled("gps", t, limits.sensor_timeout) and t - last_fix_t > limits.gps_bad_timeout:
             active.append("gps bad")
         if estop or sensors.estop_seen(t, limits.node_timeout):
@@ -64,7 +70,7 @@ class FaultMonitor:
         return frozenset(active)
 
     def _rudder_stalled(self, t: float, sensors: SensorState, limits: HealthLimits, cmd: float | None) -> bool:
-        if sensors.node_errors(NodeId.RUDDER, t, limits.node_timeout) & RudderError.MOTOR_INOPERABLE:
+        if sensors.node_errors(_RUDDER_NODE, t, limits.node_timeout) & _MOTOR_INOPERABLE:
             return True
         lagging = cmd is not None and abs(cmd - sensors.rudder_angle_rad) > limits.stall_rudder_error
         if not lagging:

@@ -15,6 +15,15 @@ from canbus.nodes import Acs300Status, NodeId, RcError, RcStatus, RudderError, R
 
 SUBSYSTEMS = ("gps", "imu", "dst800", "rudder", "prop", "power", "wso100", "rc")
 NEVER = -math.inf
+# Plain ints of the bitfields used per step (IntFlag arithmetic is slow in the 100 Hz loop).
+_RUDDER_CALIBRATED = int(RudderStatus.CALIBRATED)
+_RUDDER_CALIBRATING = int(RudderStatus.CALIBRATING)
+_RUDDER_ESTOP = int(RudderError.ESTOP)
+_RC_MANUAL = int(RcStatus.MANUAL_MODE)
+_RC_ESTOP = int(RcError.ESTOP)
+_ACS300_BOOTING = int(Acs300Status.BOOTING)
+_RUDDER_NODE = int(NodeId.RUDDER)
+_RC_NODE = int(NodeId.RC)
 
 GNSS_MODE_2D = 1   # 129539 actualMode codes
 GNSS_MODE_3D = 2
@@ -40,6 +49,7 @@ class SensorState:
         # GPS
         self.gps_fix_t = NEVER        # time of the latest not-yet-consumed 129025 position
         self.gps_fix_new = False
+        self.gps_fix_repeat = False   # same lat/lon as the previous fix: stale data or a boat at rest
         self.lat_deg = math.nan
         self.lon_deg = math.nan
         self.gnss_mode = -1           # 129539 actual mode code, -1 = unknown
@@ -87,12 +97,12 @@ class SensorState:
         node = d.fields["node_id"]
         status, errors = int(d.fields["status"]), int(d.fields["errors"])
         self.nodes[node] = NodeStatus(t, status, errors)
-        if node == NodeId.RUDDER:
-            ok = bool(status & RudderStatus.CALIBRATED) and not status & RudderStatus.CALIBRATING and errors == 0
-            self.rudder_calibrating = bool(status & RudderStatus.CALIBRATING)
+        if node == _RUDDER_NODE:
+            ok = bool(status & _RUDDER_CALIBRATED) and not status & _RUDDER_CALIBRATING and errors == 0
+            self.rudder_calibrating = bool(status & _RUDDER_CALIBRATING)
             self._seen("rudder", t, ok)
-        elif node == NodeId.RC:
-            self._seen("rc", t, bool(status & RcStatus.MANUAL_MODE) and not errors & RcError.ESTOP)
+        elif node == _RC_NODE:
+            self._seen("rc", t, bool(status & _RC_MANUAL) and not errors & _RC_ESTOP)
 
     def _gnss_dops(self, t: float, d: Decoded) -> None:
         mode = d.fields.get("actualMode")
@@ -104,7 +114,9 @@ class SensorState:
         lat, lon = d.fields.get("latitude"), d.fields.get("longitude")
         valid = lat is not None and lon is not None and self.gnss_mode in (GNSS_MODE_2D, GNSS_MODE_3D)
         self._seen("gps", t, valid)
-        if valid and (lat != self.lat_deg or lon != self.lon_deg):  # a repeat is the 5 Hz output of 4 Hz data
+        if valid:
+            # The GPS200 sends 4 Hz data at 5 Hz, so a repeat is usually stale (firmware_facts §2).
+            self.gps_fix_repeat = lat == self.lat_deg and lon == self.lon_deg
             self.lat_deg, self.lon_deg = float(lat), float(lon)
             self.gps_fix_t = t
             self.gps_fix_new = True
@@ -156,7 +168,7 @@ class SensorState:
         self._seen("dst800", t, False)  # counts as enabled, not active (firmware_facts §2, 130310)
 
     def _rudder(self, t: float, d: Decoded) -> None:
-        if d.source == NodeId.RUDDER:
+        if d.source == _RUDDER_NODE:
             position = d.fields.get("position")
             if position is not None:
                 self.rudder_angle_rad = float(position)
@@ -174,7 +186,7 @@ class SensorState:
     def _acs300_heartbeat(self, t: float, d: Decoded) -> None:
         self.prop_rpm = float(d.fields["data_a"])
         self.prop_status = int(d.fields["status"])
-        self._seen("prop", t, not self.prop_status & Acs300Status.BOOTING)
+        self._seen("prop", t, not self.prop_status & _ACS300_BOOTING)
 
     def _acs300_write(self, t: float, d: Decoded) -> None:
         self.rc_throttle_raw = float(d.fields["value"])
@@ -195,7 +207,7 @@ class SensorState:
         self._seen("wso100", t, speed is not None or angle is not None)
 
     def _environment2(self, t: float, d: Decoded) -> None:
-        if d.source == NodeId.RUDDER:
+        if d.source == _RUDDER_NODE:
             return  # the rudder node's box temperature is not weather data (firmware QUIRK, §2)
         temp = d.fields.get("temperature")
         if temp is not None:
@@ -207,12 +219,9 @@ class SensorState:
         return t - self.last_seen[name] <= timeout
 
     def active(self, name: str, t: float, timeout: float) -> bool:
-        if name == "rudder":
-            return self.enabled(name, t, timeout) and self.rudder_calibrated(t, timeout) and not self.rudder_calibrating
+        if name == "rudder" and self.rudder_calibrating:
+            return False
         return t - self.last_valid[name] <= timeout
-
-    def rudder_calibrated(self, t: float, timeout: float) -> bool:
-        return t - self.last_valid["rudder"] <= timeout
 
     def node_errors(self, node: int, t: float, timeout: float) -> int:
         status = self.nodes.get(node)
@@ -220,12 +229,12 @@ class SensorState:
 
     def rc_manual(self, t: float, timeout: float) -> bool:
         """The RC node says its transmitter is connected with the switch in manual (it drives)."""
-        status = self.nodes.get(NodeId.RC)
-        return status is not None and t - status.t <= timeout and bool(status.status & RcStatus.MANUAL_MODE)
+        status = self.nodes.get(_RC_NODE)
+        return status is not None and t - status.t <= timeout and bool(status.status & _RC_MANUAL)
 
     def estop_seen(self, t: float, timeout: float) -> bool:
-        return bool(self.node_errors(NodeId.RC, t, timeout) & RcError.ESTOP
-                    or self.node_errors(NodeId.RUDDER, t, timeout) & RudderError.ESTOP)
+        return bool(self.node_errors(_RC_NODE, t, timeout) & _RC_ESTOP
+                    or self.node_errors(_RUDDER_NODE, t, timeout) & _RUDDER_ESTOP)
 
 
 def _num(value: float | int | None) -> float:
