@@ -9,14 +9,17 @@ MAV = mavlink_dialect.mavlink()
 MAVUTIL = mavlink_dialect.mavutil()
 
 
-async def recv_type(conn, msg_type, timeout=3.0):
-    """Next message of `msg_type` on a pymavlink connection, polling so the loop keeps running."""
+async def recv_type(conn, msg_type, timeout=3.0, src_system=None):
+    """Next message of `msg_type` (from `src_system`, if given) on a pymavlink connection, polling so
+    the event loop keeps running."""
     loop = asyncio.get_running_loop()
     deadline = loop.time() + timeout
     while loop.time() < deadline:
         message = conn.recv_match(type=msg_type, blocking=False)
-        if message is not None:
+        if message is not None and src_system in (None, message.get_srcSystem()):
             return message
+        if message is not None:
+            continue
         await asyncio.sleep(0.005)
     return None
 
