@@ -35,6 +35,20 @@ class GroundStation:
     def received(self, type_name: str) -> list[Any]:
         return [msg for msg in self.inbox if msg.get_type() == type_name]
 
+    def texts(self) -> list[str]:
+        """STATUSTEXT texts received, chunked ones (same id) joined."""
+        texts: list[str] = []
+        open_chunks: dict[int, int] = {}   # id -> position in texts
+        for msg in self.received("STATUSTEXT"):
+            if msg.id == 0:
+                texts.append(msg.text)
+            elif msg.id in open_chunks and msg.chunk_seq > 0:
+                texts[open_chunks[msg.id]] += msg.text
+            else:
+                open_chunks[msg.id] = len(texts)
+                texts.append(msg.text)
+        return texts
+
     def take(self) -> list[Any]:
         messages, self.inbox = self.inbox, []
         return messages
