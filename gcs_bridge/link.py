@@ -2,7 +2,7 @@
 
     link = MavlinkLink(["udpout:127.0.0.1:14550", "serial:/dev/ttyUSB0:57600"], system_id=1, component_id=1)
     async with link:
-        received = await link.recv()              # Received(message, peer)
+        received = await link.recv()              # Received(message, peer); or link.drain() per tick
         link.send(ack)                            # routed by target_system/component, else to everyone
         link.send(status, peer=received.peer)     # to one peer
 
@@ -94,6 +94,15 @@ class MavlinkLink:
             signing.timestamp = int((wall_clock() - SIGNING_EPOCH_UNIX_S) * 1e5)
             self._signing = signing  # shared by every parser, so a replay on another peer is caught too
 
+    @classmethod
+    def from_config(cls, config, **overrides) -> "MavlinkLink":
+        """The link `[vehicle]` and `[mavlink]` of a seaslug Config describe (endpoints, ids, signing key)."""
+        vehicle, mavlink = config.section("vehicle"), config.section("mavlink")
+        options = dict(system_id=vehicle["system_id"], component_id=vehicle["component_id"],
+                       signing_key=signing_key_from_hex(mavlink["signing_key"]))
+        options.update(overrides)
+        return cls(mavlink["endpoints"], **options)
+
     async def open(self) -> None:
         for endpoint in self.endpoints:
             await endpoint.open(self._deliverer(endpoint))
@@ -111,6 +120,13 @@ class MavlinkLink:
 
     async def recv(self) -> Received:
         return await self._queue.get()
+
+    def drain(self) -> list[Received]:
+        """Everything received so far, without waiting (for a loop that consumes once per tick)."""
+        pending = []
+        while not self._queue.empty():
+            pending.append(self._queue.get_nowait())
+        return pending
 
     def __aiter__(self):
         return self

@@ -57,11 +57,10 @@ async def test_bridge_forwards_both_ways_and_routes_acks(pty_vehicle, pymavlink_
     vehicle, tty = pty_vehicle
     gcs_a = pymavlink_peers("udpin:127.0.0.1:0", source_system=255, source_component=190)
     bridge = Bridge([f"serial:{tty}:57600", f"udpout:127.0.0.1:{gcs_a.port.getsockname()[1]}", "udpin:127.0.0.1:0"])
-    stop = asyncio.Event()
-    running = asyncio.ensure_future(bridge.run(stop))
+    stop, ready = asyncio.Event(), asyncio.Event()
+    running = asyncio.ensure_future(bridge.run(stop, on_ready=ready.set))
     try:
-        while not bridge.link.endpoints[2]._transport:
-            await asyncio.sleep(0.005)
+        await asyncio.wait_for(ready.wait(), 5)
         gcs_b = pymavlink_peers(f"udpout:127.0.0.1:{bridge.link.endpoints[2].local_address[1]}",
                                 source_system=254, source_component=190)
         gcs_heartbeat(gcs_b)

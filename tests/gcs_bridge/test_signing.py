@@ -23,10 +23,7 @@ async def settle(link, count):
 
 
 def drain(link):
-    out = []
-    while not link._queue.empty():
-        out.append(link._queue.get_nowait().message)
-    return out
+    return [received.message for received in link.drain()]
 
 
 @pytest.fixture
