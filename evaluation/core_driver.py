@@ -20,6 +20,7 @@ GCS_COMPONENT_ID = 190          # MAV_COMP_ID_MISSIONPLANNER
 MAV_CMD_MISSION_START = 300
 MAV_CMD_COMPONENT_ARM_DISARM = 400
 MAV_PARAM_TYPE_REAL32 = 9
+MAV_TYPE_GCS, MAV_AUTOPILOT_INVALID, MAV_STATE_ACTIVE = 6, 8, 4
 MAV_MISSION_TYPE_MISSION = 0
 
 
@@ -50,6 +51,11 @@ class CoreDriver:
     def _journal(self, t: float, msg) -> None:
         if self._logger is not None:
             self._logger.record_mavlink(t, msg.pack(self._mav), "in")
+
+    def gcs_heartbeat(self, t: float) -> None:
+        """The ground station's 1 Hz HEARTBEAT (the core faults after GCS_TIMEOUT of silence)."""
+        self._journal(t, self._mav.heartbeat_encode(MAV_TYPE_GCS, MAV_AUTOPILOT_INVALID, 0, 0, MAV_STATE_ACTIVE))
+        self.core.note_gcs_heartbeat(t)
 
     def set_param(self, t: float, name: str, value: float, mode: Mode = Mode.MANUAL) -> ParamResult:
         self._journal(t, self._mav.param_set_encode(*self._target, name.encode("ascii"), value, MAV_PARAM_TYPE_REAL32))
@@ -90,7 +96,9 @@ class JournalPlayer:
         if msg.get_srcSystem() != GCS_SYSTEM_ID:
             return
         kind = msg.get_type()
-        if kind == "PARAM_SET":
+        if kind == "HEARTBEAT":
+            self.core.note_gcs_heartbeat(t)
+        elif kind == "PARAM_SET":
             name = msg.param_id if isinstance(msg.param_id, str) else msg.param_id.decode("ascii")
             self._note(t, f"param {name}", self.core.params.set(name, msg.param_value, Mode.MANUAL))
         elif kind == "MISSION_COUNT":

@@ -2,7 +2,8 @@
 
 Signs follow thesis Fig. 5.2: positive when the boat is left of the desired path (a left-hand turn
 switched early leaves the boat left of the new leg). Statistics ignore the initial line acquisition:
-everything before the error first falls below `ACQUIRED_BELOW_M` after the mission starts.
+everything before the error first falls below `ACQUIRED_BELOW_M` after the mission starts (NaN
+samples, e.g. the approach to the first waypoint, never count as acquired).
 """
 from __future__ import annotations
 

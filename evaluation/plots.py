@@ -54,8 +54,9 @@ def plot_crosstrack_per_leg(record: TrackRecord, path: Path) -> Path:
 def plot_crosstrack_histogram(record: TrackRecord, path: Path) -> Path:
     """Fig. 5.3: histogram of the crosstrack error after the initial line acquisition."""
     fig, ax = plt.subplots(figsize=(6, 4))
-    start = acquisition_index(record.crosstrack)
-    acquired = record.crosstrack[start:] if start is not None else record.crosstrack[:0]
+    path_crosstrack = record.path_crosstrack
+    start = acquisition_index(path_crosstrack)
+    acquired = path_crosstrack[start:] if start is not None else path_crosstrack[:0]
     acquired = acquired[np.isfinite(acquired)]
     ax.hist(acquired, bins=80, color="tab:blue")
     ax.set_xlabel("Crosstrack error (m), + left")

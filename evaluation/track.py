@@ -2,45 +2,14 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
 
 from evaluation.crosstrack import acquisition_index, crosstrack_stats, mission_legs, track_crosstrack
 
 NO_LEG = -1
-
-
-@dataclass
-class TrackRecorder:
-    """Collects one sample per control tick; `finish` turns them into a `TrackRecord`."""
-
-    mission: str
-    start_ne: tuple[float, float]
-    waypoints_ne: list[tuple[float, float]]
-    _t: list[float] = field(default_factory=list)
-    _north: list[float] = field(default_factory=list)
-    _east: list[float] = field(default_factory=list)
-    _leg: list[int] = field(default_factory=list)
-    _switches: list[tuple[float, float, float]] = field(default_factory=list)
-
-    def sample(self, t: float, north: float, east: float, leg: int) -> None:
-        """True position at t and the leg being steered (the waypoint index; NO_LEG when not navigating)."""
-        self._t.append(t)
-        self._north.append(north)
-        self._east.append(east)
-        self._leg.append(leg if 0 <= leg < len(self.waypoints_ne) else NO_LEG)
-
-    def waypoint_reached(self, t: float, north: float, east: float) -> None:
-        self._switches.append((t, north, east))
-
-    def finish(self, energy_wh: float, completed: bool, wall_s: float) -> "TrackRecord":
-        north = np.asarray(self._north)
-        east = np.asarray(self._east)
-        legs = np.asarray(self._leg, dtype=int)
-        errors = track_crosstrack(mission_legs(self.start_ne, self.waypoints_ne), legs, north, east)
-        return TrackRecord(self.mission, np.asarray(self._t), north, east, legs, errors, self.start_ne,
-                           list(self.waypoints_ne), list(self._switches), energy_wh, completed, wall_s)
 
 
 @dataclass(frozen=True)
@@ -59,6 +28,15 @@ class TrackRecord:
     wall_s: float                 # wall-clock time the run took
 
     @property
+    def path_crosstrack(self) -> np.ndarray:
+        """Crosstrack on the planned path only: the approach from the start to waypoint 0 is NaN.
+
+        The approach is not part of the mission as planned (thesis §5.2: the start position added
+        200 m and 300 m to the planned lengths), so it counts as initial acquisition.
+        """
+        return np.where(self.leg >= 1, self.crosstrack, np.nan)
+
+    @property
     def duration_s(self) -> float:
         return float(self.t[-1] - self.t[0]) if self.t.size else 0.0
 
@@ -68,8 +46,8 @@ class TrackRecord:
 
     def summary(self) -> dict[str, float | int | str | bool]:
         """The figures `seaslug evaluate --json` writes, under the issue's key names."""
-        stats = crosstrack_stats(self.crosstrack)
-        acquired = acquisition_index(self.crosstrack)
+        stats = crosstrack_stats(self.path_crosstrack)
+        acquired = acquisition_index(self.path_crosstrack)
         return {
             "mission": self.mission,
             "crosstrack.mean": stats.mean,
@@ -86,3 +64,16 @@ class TrackRecord:
             "completed": self.completed,
             "speedup": self.duration_s / self.wall_s if self.wall_s > 0 else math.nan,
         }
+
+
+def make_record(mission: str, t: Sequence[float], north: Sequence[float], east: Sequence[float],
+                leg: Sequence[int], start_ne: tuple[float, float], waypoints_ne: list[tuple[float, float]],
+                switches: list[tuple[float, float, float]], energy_wh: float, completed: bool,
+                wall_s: float) -> TrackRecord:
+    """A record from per-tick samples; `leg` is the waypoint index steered to (out of range = NO_LEG)."""
+    legs = np.asarray(leg, dtype=int)
+    legs = np.where((legs >= 0) & (legs < len(waypoints_ne)), legs, NO_LEG)
+    north_a, east_a = np.asarray(north, dtype=float), np.asarray(east, dtype=float)
+    errors = track_crosstrack(mission_legs(start_ne, waypoints_ne), legs, north_a, east_a)
+    return TrackRecord(mission, np.asarray(t, dtype=float), north_a, east_a, legs, errors, start_ne,
+                       list(waypoints_ne), list(switches), energy_wh, completed, wall_s)

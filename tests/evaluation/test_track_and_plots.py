@@ -5,20 +5,19 @@ import numpy as np
 import pytest
 
 from evaluation.plots import plot_all
-from evaluation.track import NO_LEG, TrackRecorder
+from evaluation.track import NO_LEG, make_record
 
 
 def l_shaped_run(offset_m: float = 0.5):
     """Start 100 m west of WP0 heading east, 1 m/s; WP0 at the origin, WP1 100 m north of it."""
-    recorder = TrackRecorder("synthetic", start_ne=(0.0, -100.0), waypoints_ne=[(0.0, 0.0), (100.0, 0.0)])
-    for k in range(100):                       # leg 0: approach from 5 m north, converging to +offset
-        recorder.sample(float(k), 5.0 * math.exp(-k / 10.0) + offset_m, -100.0 + k, 0)
-    recorder.waypoint_reached(99.0, offset_m, -1.0)
-    for k in range(100):                       # leg 1: northbound, offset_m west = left
-        recorder.sample(100.0 + k, float(k), -offset_m, 1)
-    recorder.waypoint_reached(199.0, 99.0, -offset_m)
-    recorder.sample(200.0, 99.0, -offset_m, NO_LEG)
-    return recorder.finish(energy_wh=12.5, completed=True, wall_s=2.0)
+    samples = [(float(k), 9.0 * math.exp(-k / 10.0), -100.0 + k, 0) for k in range(100)]  # approach to WP0
+    # northbound leg: starts 5 m west (left) and settles offset_m west
+    samples += [(100.0 + k, float(k), -(5.0 * math.exp(-k / 10.0) + offset_m), 1) for k in range(100)]
+    samples.append((200.0, 99.0, -offset_m, NO_LEG))
+    t, north, east, leg = zip(*samples)
+    switches = [(99.0, offset_m, -1.0), (199.0, 99.0, -offset_m)]
+    return make_record("synthetic", t, north, east, leg, (0.0, -100.0), [(0.0, 0.0), (100.0, 0.0)], switches,
+                       energy_wh=12.5, completed=True, wall_s=2.0)
 
 
 def test_summary_has_the_issue_keys_and_values():
@@ -28,7 +27,7 @@ def test_summary_has_the_issue_keys_and_values():
     assert summary["duration_s"] == 200.0 and summary["speedup"] == pytest.approx(100.0)
     assert summary["energy_wh"] == 12.5
     first_below_2m = next(k for k in range(100) if 5.0 * math.exp(-k / 10.0) + 0.5 < 2.0)
-    assert summary["acquired_s"] == float(first_below_2m)
+    assert summary["acquired_s"] == 100.0 + first_below_2m  # the approach to WP0 never counts
     assert summary["crosstrack.max"] < 2.0 and summary["crosstrack.within_2m"] == 1.0
     assert summary["crosstrack.mean"] > 0.5  # left of both legs: positive
     for key in ("crosstrack.std", "crosstrack.p95", "distance_m"):

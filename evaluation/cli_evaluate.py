@@ -1,0 +1,86 @@
+"""`seaslug evaluate`: fly a mission in lockstep SITL and report the thesis' path-following figures."""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from evaluation.arguments import current_vector, param_assignment, positive_seconds
+from evaluation.runner import EvaluationError, EvaluationSpec, evaluate
+from survey.model import MissionError
+from survey.thesis_missions import THESIS_MISSION_NAMES
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    from sim.environment import SEA_STATES
+
+    parser.add_argument("--mission", default="trapezoid",
+                        help=f"{', '.join(THESIS_MISSION_NAMES)}, or a .plan/.waypoints/.csv file (default trapezoid)")
+    parser.add_argument("--sea-state", default="calm", choices=sorted(SEA_STATES), help="plant sea-state preset")
+    parser.add_argument("--current", type=current_vector, default=(0.0, 0.0), metavar="N,E",
+                        help="constant water current in m/s, north and east (default 0,0)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the plant's disturbances and noise")
+    parser.add_argument("--param", type=param_assignment, action="append", default=[], metavar="NAME=VALUE",
+                        help="set an autopilot parameter before the run (repeatable)")
+    parser.add_argument("--horizon", type=positive_seconds, default=None, metavar="S",
+                        help="stop after this much mission time (default: when the mission completes)")
+    parser.add_argument("--json", type=Path, default=None, metavar="OUT", help="write the figures as JSON")
+    parser.add_argument("--plots", type=Path, default=None, metavar="DIR", help="write Figs 5.1-5.3 as PNG")
+    parser.add_argument("--log", type=Path, default=None, metavar="DIR", help="write the run's tlog there")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def spec_from_args(args: argparse.Namespace) -> EvaluationSpec:
+    return EvaluationSpec(mission=args.mission, sea_state=args.sea_state, current_ne=tuple(args.current),
+                          seed=args.seed, params=dict(args.param), horizon_s=args.horizon,
+                          log_dir=str(args.log) if args.log else None)
+
+
+def format_summary(summary: dict) -> str:
+    def m(key: str) -> str:
+        value = summary[key]
+        return "n/a" if isinstance(value, float) and math.isnan(value) else f"{value:.2f}"
+
+    return "\n".join([
+        f"mission {summary['mission']}: waypoints reached {summary['waypoints_reached']}/{summary['waypoints_total']}"
+        f"{'' if summary['completed'] else ' (mission not complete)'}",
+        f"crosstrack after acquisition ({m('acquired_s')} s): mean {m('crosstrack.mean')} m, std {m('crosstrack.std')} m, "
+        f"p95 {m('crosstrack.p95')} m, max {m('crosstrack.max')} m, "
+        f"within 2.0 m {100 * summary['crosstrack.within_2m']:.1f} %",
+        f"time {m('duration_s')} s, distance {m('distance_m')} m, energy {m('energy_wh')} Wh, "
+        f"speed-up {summary['speedup']:.0f}x real time",
+    ])
+
+
+def run(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    spec = spec_from_args(args)
+    bar = None if args.no_progress else tqdm(unit="sim s", desc=f"evaluate {args.mission}", file=sys.stderr)
+
+    def progress(mission_time: float, horizon: float) -> None:
+        bar.total = round(horizon)
+        bar.update(round(mission_time) - bar.n)
+
+    try:
+        record = evaluate(spec, progress if bar is not None else None)
+    except (EvaluationError, MissionError, ValueError) as exc:
+        print(f"seaslug evaluate: {exc}", file=sys.stderr)
+        return 1
+    finally:
+        if bar is not None:
+            bar.close()
+    summary = record.summary()
+    print(format_summary(summary))
+    if args.json is not None:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        strict = {k: None if isinstance(v, float) and not math.isfinite(v) else v for k, v in summary.items()}
+        args.json.write_text(json.dumps(strict, indent=2) + "\n")  # NaN (e.g. never acquired) as null
+    if args.plots is not None:
+        from evaluation.plots import plot_all
+
+        for path in plot_all(record, args.plots):
+            print(f"wrote {path}")
+    return 0

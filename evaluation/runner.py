@@ -1,0 +1,215 @@
+"""One evaluation: a mission flown in lockstep SITL (plant + autopilot core over real CAN frames, no clock).
+
+Each 10 ms tick the plant integrates and emits the sensor frames the real nodes would, the core steps on
+them and returns actuator frames, which the plant consumes on the next tick. Time is `tick * PERIOD_S`;
+the wall clock is read only to report the speed-up.
+
+The boat starts at the mission's start pose at rest, waits for the autopilot's position fix, is armed
+and put in Auto on the mission (mission time 0), and runs until the core reports the mission complete
+or `horizon_s` of mission time has passed.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from autopilot.api import EventKind, MissionItem, Mode
+from evaluation.core_driver import CoreDriver
+from evaluation.datalogger import Datalogger
+from evaluation.track import NO_LEG, TrackRecord, make_record
+from survey import geodesy
+from survey.formats import load_mission
+from survey.model import GLOBAL_FRAMES, Mission
+from survey.thesis_missions import THESIS_MISSION_NAMES, thesis_mission, thesis_start_pose
+
+PERIOD_S = 0.01                 # the 100 Hz control loop
+GCS_HEARTBEAT_TICKS = 100       # the ground station's 1 Hz heartbeat keeps the core out of "gcs silent"
+FIX_TIMEOUT_S = 120.0           # no position fix by then: the run is refused, not waited on forever
+SLOWEST_EXPECTED_MPS = 0.5      # default horizon: the whole path at this speed, plus the fix wait
+LOCKSTEP_EPOCH_S = 1_427_475_600.0  # 2015-03-27 17:00 UTC, the first trapezoid day: stamps lockstep logs
+
+
+class EvaluationError(RuntimeError):
+    """The run could not be carried out (mission refused, parameter refused, no fix); says why."""
+
+
+@dataclass(frozen=True)
+class EvaluationSpec:
+    mission: str = "trapezoid"          # a thesis mission name or a .plan/.waypoints/.csv path
+    sea_state: str = "calm"
+    current_ne: tuple[float, float] = (0.0, 0.0)
+    seed: int = 0
+    params: dict[str, float] = field(default_factory=dict)
+    horizon_s: float | None = None      # mission time limit; None = until complete (bounded)
+    log_dir: str | None = None          # write the run's tlog there
+
+
+@dataclass(frozen=True)
+class StartPoint:
+    lat: float
+    lon: float
+    heading_deg: float
+
+
+def resolve_mission(name_or_path: str) -> tuple[str, Mission, StartPoint]:
+    """The mission's name, its global waypoints and where the boat starts.
+
+    Thesis missions start where ch. 5 says; a file's mission starts on its first waypoint heading
+    along the first leg (a relative file mission is anchored at the thesis trapezoid's start).
+    """
+    if name_or_path in THESIS_MISSION_NAMES:
+        pose = thesis_start_pose(name_or_path)
+        return name_or_path, thesis_mission(name_or_path), StartPoint(pose.lat, pose.lon, pose.heading_deg)
+    path = Path(name_or_path)
+    if not path.is_file():
+        raise EvaluationError(f"mission {name_or_path!r} is neither a thesis mission "
+                              f"({', '.join(THESIS_MISSION_NAMES)}) nor a file")
+    mission = load_mission(path)
+    if mission.is_relative:
+        pose = thesis_start_pose("trapezoid")
+        mission = mission.anchored(pose.lat, pose.lon)
+    positions = mission.positions
+    if len(positions) < 2 or any(p.frame not in GLOBAL_FRAMES for p in positions):
+        raise EvaluationError(f"{path}: needs at least two global waypoints to evaluate path following")
+    first, second = positions[0], positions[1]
+    _distance, azimuth, _ = geodesy.geodesic(first.x, first.y, second.x, second.y)
+    return path.stem, mission, StartPoint(first.x, first.y, azimuth % 360.0)
+
+
+def mission_items(mission: Mission) -> list[MissionItem]:
+    return [MissionItem(seq=k, frame=w.frame, command=w.command, x=w.x, y=w.y, z=w.z, param1=w.param1,
+                        param2=w.param2, param3=w.param3, param4=w.param4, current=(k == 0),
+                        autocontinue=w.autocontinue)
+            for k, w in enumerate(mission.items)]
+
+
+def _local(start: StartPoint, lat, lon) -> tuple[np.ndarray, np.ndarray]:
+    """North/east metres about the start (azimuthal equidistant, as `survey.geodesy`), vectorised."""
+    lat = np.atleast_1d(np.asarray(lat, dtype=float))
+    lon = np.atleast_1d(np.asarray(lon, dtype=float))
+    azimuth, _, distance = geodesy.WGS84.inv(np.full_like(lon, start.lon), np.full_like(lat, start.lat), lon, lat)
+    rad = np.radians(azimuth)
+    return distance * np.cos(rad), distance * np.sin(rad)
+
+
+def _make_plant(spec: EvaluationSpec, start: StartPoint):
+    from sim.config import PlantConfig
+    from sim.plant import Plant
+
+    config = PlantConfig(start_lat_deg=start.lat, start_lon_deg=start.lon,
+                         start_heading_rad=math.radians(start.heading_deg), sea_state=spec.sea_state,
+                         current_north_mps=spec.current_ne[0], current_east_mps=spec.current_ne[1],
+                         rudder_calibrated=True)
+    return Plant(config, seed=spec.seed)
+
+
+def _make_core():
+    from autopilot.core import AutopilotCore
+
+    return AutopilotCore()
+
+
+def evaluate(spec: EvaluationSpec, progress: Callable[[float, float], None] | None = None) -> TrackRecord:
+    """Fly the mission of `spec`; `progress(mission_time_s, horizon_s)` is called about once a sim minute."""
+    name, mission, start = resolve_mission(spec.mission)
+    items = mission_items(mission)
+    waypoints = [(w.x, w.y) for w in mission.positions]
+    wp_north, wp_east = _local(start, [w[0] for w in waypoints], [w[1] for w in waypoints])
+    waypoints_ne = list(zip(wp_north.tolist(), wp_east.tolist()))
+    path_length = sum(math.dist(a, b) for a, b in zip([(0.0, 0.0), *waypoints_ne], waypoints_ne))
+    horizon = spec.horizon_s if spec.horizon_s is not None else path_length / SLOWEST_EXPECTED_MPS
+
+    plant = _make_plant(spec, start)
+    core = _make_core()
+    logger = Datalogger(spec.log_dir, epoch_s=LOCKSTEP_EPOCH_S, fsync=False, prefix=f"lockstep-{name}") \
+        if spec.log_dir else None
+    driver = CoreDriver(core, logger)
+    wall_start = time.perf_counter()
+    try:
+        for param, value in spec.params.items():
+            result = driver.set_param(0.0, param, value)
+            if not result.accepted:
+                raise EvaluationError(f"parameter {param}={value} refused: {result.reason}")
+        change = driver.upload_mission(0.0, items)
+        if change.result.value != "MAV_MISSION_ACCEPTED":
+            raise EvaluationError(f"mission {name} refused: {change.result.value} {change.reason}")
+        if logger is not None:
+            logger.record_params(0.0, {s.name: core.params.get(s.name) for s in core.params.specs()})
+        return _fly(plant, core, driver, logger, name, waypoints_ne, start, horizon, progress, wall_start)
+    finally:
+        if logger is not None:
+            logger.close()
+
+
+def _fly(plant, core, driver, logger, name, waypoints_ne, start, horizon, progress, wall_start) -> TrackRecord:
+    tick = 0
+    actuator_frames: list = []
+
+    def step() -> float:
+        nonlocal tick, actuator_frames
+        t = tick * PERIOD_S
+        if tick % GCS_HEARTBEAT_TICKS == 0:
+            driver.gcs_heartbeat(t)
+        sensor_frames = plant.step(t, actuator_frames)
+        if logger is not None:
+            logger.record_can(t, sensor_frames)
+        actuator_frames = core.step(t, sensor_frames)
+        if logger is not None:
+            logger.record_tick(t, core.snapshot())
+        tick += 1
+        return t
+
+    while not core.snapshot().position_fix:
+        if step() > FIX_TIMEOUT_S:
+            raise EvaluationError(f"no position fix after {FIX_TIMEOUT_S:.0f} s of simulated time")
+    t0 = tick * PERIOD_S
+    for what, result in (("arm", driver.set_actuators_enabled(t0, True)), ("start", driver.start_mission(t0, 0))):
+        if not result.accepted:
+            raise EvaluationError(f"{what} refused: {result.reason}")
+
+    # The plant's local plane is centred on the start like `_local`, so its truth needs no conversion.
+    vessel = plant.vessel
+    north, east, leg = [], [], []
+    switches: list[tuple[float, float, float]] = []
+    steering_to, in_auto, completed = NO_LEG, False, False
+    next_progress = 60.0
+    energy_start = _energy_wh(plant.truth)
+    t = t0
+    while True:
+        for event in core.drain_events():  # the first pass sees the mode change and waypoint 0
+            if event.kind is EventKind.MISSION_CURRENT:
+                steering_to = event.data["seq"]
+            elif event.kind is EventKind.MODE_CHANGED:
+                in_auto = event.data["mode"] == Mode.AUTO.value
+            elif event.kind is EventKind.WAYPOINT_REACHED:
+                switches.append((t - t0, vessel.north_m, vessel.east_m))
+            elif event.kind is EventKind.MISSION_COMPLETE:
+                completed = True
+        mission_time = t - t0
+        if completed or mission_time >= horizon:
+            break
+        if progress is not None and mission_time >= next_progress:
+            progress(mission_time, horizon)
+            next_progress += 60.0
+        t = step()
+        north.append(vessel.north_m)
+        east.append(vessel.east_m)
+        leg.append(steering_to if in_auto else NO_LEG)
+    return make_record(name, np.arange(len(north)) * PERIOD_S, north, east, leg, (0.0, 0.0), waypoints_ne,
+                       switches, energy_wh=_energy_wh(plant.truth) - energy_start, completed=completed,
+                       wall_s=time.perf_counter() - wall_start)
+
+
+def _energy_wh(truth) -> float:
+    """Energy drawn from both battery banks so far (thesis ch. 6)."""
+    return truth.actuator_energy_wh + truth.electronics_energy_wh
+
+
+def evaluate_summary(spec: EvaluationSpec) -> dict:
+    """`evaluate(spec).summary()`: what a sweep worker returns (plain data, cheap to ship)."""
+    return evaluate(spec).summary()
