@@ -14,6 +14,7 @@ import abc
 import asyncio
 import collections
 import logging
+import socket
 from dataclasses import dataclass
 from typing import Callable
 
@@ -84,6 +85,9 @@ class _DatagramProtocol(asyncio.DatagramProtocol):
         self.endpoint.stats.send_errors += 1
 
 
+RECEIVE_BUFFER_BYTES = 1 << 20  # asyncio reads one datagram per loop pass: let the kernel absorb bursts
+
+
 class _UdpEndpoint(Endpoint):
     datagrams = True
 
@@ -94,6 +98,9 @@ class _UdpEndpoint(Endpoint):
 
     def _datagram(self, data: bytes, addr) -> None:
         self._received(data, addr)
+
+    def _enlarge_receive_buffer(self) -> None:
+        self._transport.get_extra_info("socket").setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, RECEIVE_BUFFER_BYTES)
 
     def _sendto(self, frame: bytes, addr) -> None:
         if self._transport is None or self._transport.is_closing():
@@ -126,6 +133,7 @@ class UdpOutEndpoint(_UdpEndpoint):
         loop = asyncio.get_running_loop()
         self._transport, _ = await loop.create_datagram_endpoint(
             lambda: _DatagramProtocol(self), remote_addr=(self.host, self.port))
+        self._enlarge_receive_buffer()
 
     def send(self, frame: bytes, address=None) -> None:
         self._sendto(frame, None)  # connected socket: the one peer
@@ -147,6 +155,7 @@ class UdpInEndpoint(_UdpEndpoint):
         loop = asyncio.get_running_loop()
         self._transport, _ = await loop.create_datagram_endpoint(
             lambda: _DatagramProtocol(self), local_addr=(self.host, self.port))
+        self._enlarge_receive_buffer()
 
     def _datagram(self, data: bytes, addr) -> None:
         self._peers.setdefault(addr, None)

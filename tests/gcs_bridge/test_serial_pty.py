@@ -87,3 +87,13 @@ async def test_writer_never_blocks_when_the_peer_stops_reading(pty_pair):
         assert depths[-1] == frames - 1                       # the newest frames survive
         assert all(a < b for a, b in zip(depths, depths[1:]))  # in order, none duplicated
         assert len(depths) + endpoint.stats.dropped_out == frames
+
+
+async def test_bytes_queued_before_open_are_discarded(pty_pair):
+    # Stale commands must not act after a restart; pyserial's open() flushes the input for us.
+    master, path = pty_pair
+    stale = MAV.MAVLink_command_long_message(1, 1, MAV.MAV_CMD_COMPONENT_ARM_DISARM, 0, 1, 0, 0, 0, 0, 0, 0)
+    os.write(master, stale.pack(GCS))
+    async with MavlinkLink([f"serial:{path}:57600"]) as link:
+        os.write(master, MAV.MAVLink_heartbeat_message(6, 8, 0, 0, 4, 3).pack(GCS))
+        assert (await next_message(link)).get_type() == "HEARTBEAT"
