@@ -24,23 +24,21 @@ MAX_FRAMES_PER_STEP = 2000  # a flooded bus must not starve the control step
 
 
 class MavlinkPort(Protocol):
-    """What the shell needs of the link layer (gcs_bridge)."""
+    """What the shell needs of the link layer (`gcs_bridge.link.MavlinkLink`)."""
 
-    async def collect(self) -> None:
-        async for received in self.link:
-            self.items.append((received.message, received.peer))
+    def drain(self) -> list:
+        """Messages received since the last call, each with `.message` and `.peer`."""
 
-    def receive_pending(self) -> list[tuple[object, object]]:
-        """Messages received since the last call, with the peer each came from."""
-
-    def send(self, msg: object, peer: object | None = None) -> None:
+    def send(self, msg: object, peer: object | None = None) -> object:
         """Send to every link (peer None) or to one ground station."""
 
 
 class MavlinkServicesPort(Protocol):
-    def handle(self, t: float, msg: object, sender: object) -> Sequence[object]: ...
+    """What the shell needs of `autopilot.mavlink.MavlinkServices`: items with `.msg` and `.to`."""
 
-    def tick(self, t: float) -> Sequence[object]: ...
+    def handle(self, t: float, msg: object, sender: object) -> Sequence: ...
+
+    def tick(self, t: float) -> Sequence: ...
 
 
 @dataclass
@@ -58,7 +56,6 @@ class AutopilotShell:
     services: MavlinkServicesPort
     bus: can.BusABC
     link: MavlinkPort
-    deliver: Callable[[object], None]  # sends one of the services' outgoing items through `link`
     period: float = CONTROL_PERIOD_S
     clock: Callable[[], float] = time.monotonic
     timing: TimingStats = field(default_factory=TimingStats)
@@ -93,13 +90,13 @@ class AutopilotShell:
 
     def step(self, t: float) -> None:
         """One control period at shell time t (seconds since start)."""
-        outgoing: list[object] = []
-        for msg, sender in self.link.receive_pending():
-            outgoing.extend(self.services.handle(t, msg, sender))
+        outgoing: list = []
+        for received in self.link.drain():
+            outgoing.extend(self.services.handle(t, received.message, received.peer))
         self._send_frames(self.core.step(t, self._drain_bus()))
         outgoing.extend(self.services.tick(t))
         for item in outgoing:
-            self.deliver(item)
+            self.link.send(item.msg, item.to)
         if self.after_step is not None:
             self.after_step(t)
 
@@ -120,32 +117,13 @@ class AutopilotShell:
         return self.timing
 
 
-class _LinkInbox:
-    """Buffers what the link layer delivers between two control steps."""
-
-    def __init__(self, link) -> None:
-        self.link = link
-        self.items: list[tuple[object, object]] = []
-
-    async def collect(self) -> None:
-        async for received in self.link:
-            self.items.append((received.message, received.peer))
-
-    def receive_pending(self) -> list[tuple[object, object]]:
-        items, self.items = self.items, []
-        return items
-
-    def send(self, msg: object, peer: object | None = None) -> None:
-        self.link.send(msg, peer)
-
-
 async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None) -> TimingStats:
     """Run the autopilot service described by `cfg` (a `seaslug.config.Config`) until `stop` is set."""
     from autopilot.core import AutopilotCore
     from autopilot.mavlink import MavlinkServices
     from autopilot.params import ParameterStore
     from canbus.bus import open_bus_from_config
-    from gcs_bridge.link import MavlinkLink, signing_key_from_hex
+    from gcs_bridge.link import MavlinkLink
 
     vehicle, mavlink_cfg = cfg.section("vehicle"), cfg.section("mavlink")
     params = ParameterStore()
@@ -156,14 +134,8 @@ async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None) -> Timi
     core = AutopilotCore(params)
     services = MavlinkServices(core, system_id=vehicle["system_id"], component_id=vehicle["component_id"],
                                profile=mavlink_cfg["profile"], telemetry=mavlink_cfg["telemetry"])
-    link = MavlinkLink(mavlink_cfg["endpoints"], system_id=vehicle["system_id"],
-                       component_id=vehicle["component_id"],
-                       signing_key=signing_key_from_hex(mavlink_cfg["signing_key"]))
+    link = MavlinkLink.from_config(cfg)
     bus = bus or open_bus_from_config(cfg)
-    inbox = _LinkInbox(link)
-
-    def deliver(item) -> None:
-        inbox.send(item.msg, item.to)
 
     def save_parameters(_t: float) -> None:
         if params_path is not None and services.take_save_request():
@@ -171,15 +143,13 @@ async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None) -> Timi
             if not result.accepted:
                 log.error("parameters not saved: %s", result.reason)
 
-    shell = AutopilotShell(core, services, bus, inbox, deliver, after_step=save_parameters)
+    shell = AutopilotShell(core, services, bus, link, after_step=save_parameters)
     await link.open()
-    collector = asyncio.create_task(inbox.collect())
     log.info("autopilot running: CAN %s, MAVLink %s", cfg.section("can")["interface"],
              ", ".join(mavlink_cfg["endpoints"]))
     try:
         return await shell.run(stop)
     finally:
-        collector.cancel()
         await link.close()
         bus.shutdown()
         summary = shell.timing.summary()

@@ -51,6 +51,7 @@ def main(argv: list[str] | None = None) -> int:
     sub_parser = argparse.ArgumentParser(prog=f"seaslug {name}", description=help_text)
     module.configure(sub_parser)
     args = sub_parser.parse_args(argv[1:])
+    args.argv = argv[1:]  # as given, for subcommands that pass options on to a child process
     return int(module.run(args) or 0)
 
 
