@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 from typing import Sequence
 
+from survey import geodesy
 from survey.model import Mission, MissionError, mission_from_offsets
 
 # Line spacing of the thesis' two survey styles (§5.3): the dense Algal Bloom patch and the
@@ -145,3 +146,15 @@ def out_and_back(length_m: float, heading_deg: float = 0.0, repeats: int = 1, na
     for _ in range(int(repeats)):
         offsets += [far, (0.0, 0.0)]
     return mission_from_offsets(offsets, name)
+
+
+def lawnmower_over(area: Mission, spacing_m: float, heading_deg: float = 0.0, name: str = "lawnmower") -> Mission:
+    """Lawnmower over a polygon given as the positions of a mission (e.g. a lat,lon CSV of its
+    vertices). A global polygon gives a global mission, a relative one a relative mission."""
+    area.check_single_frame()
+    vertices = area.positions
+    if area.is_relative:
+        return lawnmower_polygon([(v.x, v.y) for v in vertices], spacing_m, heading_deg, name)
+    lat0, lon0 = vertices[0].x, vertices[0].y
+    local = [geodesy.local_ne(lat0, lon0, v.x, v.y) for v in vertices]
+    return lawnmower_polygon(local, spacing_m, heading_deg, name).anchored(lat0, lon0)

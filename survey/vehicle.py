@@ -126,8 +126,9 @@ class Boat:
         """MAVLink sequence number of the mission's first item."""
         return 1 if self.home_first else 0
 
-    async def upload(self, mission: Mission, capacity: int | None = None) -> None:
-        """Send the whole mission; the boat swaps it in only when every item has arrived."""
+    async def upload(self, mission: Mission, capacity: int | None = None, verify: bool = False) -> None:
+        """Send the whole mission; the boat swaps it in only when every item has arrived. With
+        `verify` it is downloaded again and compared item by item."""
         try:
             check_capacity(mission, capacity if capacity is not None else max(len(mission), 1))
         except MissionError as exc:
@@ -136,6 +137,12 @@ class Boat:
             await self.mission_raw.upload_mission(to_mission_items(mission, self.home_first))
         except MissionRawError as exc:
             raise _mission_raw_error(f"uploading {len(mission)} items", exc) from None
+        if verify:
+            stored = await self.download()
+            if stored != mission:
+                differ = next((i for i, (a, b) in enumerate(zip(stored.items, mission.items), 1) if a != b), None)
+                where = f"item {differ} differs" if differ else f"it holds {len(stored)} items instead of {len(mission)}"
+                raise VehicleError(f"the boat stored a different mission than was sent: {where}")
 
     async def download(self) -> Mission:
         try:

@@ -213,3 +213,16 @@ async def follow(boat, watch: MissionWatch, on_status: Callable[[WatchStatus], N
         for task in tasks:
             task.cancel()
         await asyncio.gather(*tasks, return_exceptions=True)
+
+
+async def watch_mission(
+    boat, water_speed_mps: float, on_status: Callable[[WatchStatus], None], link_timeout_s: float = 5.0, period_s: float = 0.5
+) -> WatchStatus:
+    """Download the boat's mission and follow it until it completes, faults or the link drops."""
+    from survey.vehicle import VehicleError
+
+    mission = await boat.download()
+    if not mission.items:
+        raise VehicleError("the boat has no mission to watch")
+    watch = MissionWatch(mission, water_speed_mps, boat.seq_offset, link_timeout_s)
+    return await follow(boat, watch, on_status, period_s)
