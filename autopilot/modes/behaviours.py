@@ -106,20 +106,19 @@ class FaultMode(ModeBehaviour):
 
     def __init__(self) -> None:
         self.entered_t = -math.inf
+        self.centre_ordered = False
         self.rudder_released = False
 
     def enter(self, vehicle: Vehicle, t: float) -> CommandResult:
         self.entered_t = t
-        self.rudder_released = False
+        self.centre_ordered = self.rudder_released = False
         return CommandResult.ok()
 
     def update(self, vehicle: Vehicle, t: float) -> Demand:
-        if not self.rudder_released:
-            angle = vehicle.measured_rudder()
-            centred = abs(angle) < RUDDER_CENTRED_RAD
-            # the centre order goes out at least once, in the step the fault is entered
-            self.rudder_released = t > self.entered_t and (
-                centred or t - self.entered_t >= FAULT_CENTRING_TIMEOUT_S)
+        if self.centre_ordered and not self.rudder_released:
+            centred = abs(vehicle.measured_rudder()) < RUDDER_CENTRED_RAD
+            self.rudder_released = centred or t - self.entered_t >= FAULT_CENTRING_TIMEOUT_S
+        self.centre_ordered = True  # the centre order goes out at least once
         return Demand(None if self.rudder_released else 0.0, 0.0)
 
 
