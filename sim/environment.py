@@ -32,7 +32,7 @@ class SeaState:
     swell_components: int          # spectral lines in the narrow band (>= 2 gives wave groups)
     swell_bandwidth: float         # relative half-width of the band around the peak frequency
     sway_gain: float               # lumped response of the hull to the orbital velocity
-    yaw_gain: float                # yaw rate per unit wave slope rate (rad/s per (rad/s))
+    yaw_gain: float                # yaw rate per unit wave slope rate along the bow (lumped, calibrated)
     wind_speed_mps: float
     wind_from_rad: float
     wind_gust_mps: float           # OU standard deviation of the gusts
@@ -47,10 +47,10 @@ class SeaState:
 SEA_STATES: dict[str, SeaState] = {
     "calm": SeaState("calm", 0.0, 10.0, math.radians(225.0), 1, 0.0, 0.0, 0.0,
                      0.0, math.radians(270.0), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
-    "beaufort2": SeaState("beaufort2", 1.0, 10.0, math.radians(225.0), 4, 0.06, 2.2, 1.2,
+    "beaufort2": SeaState("beaufort2", 1.0, 10.0, math.radians(225.0), 4, 0.06, 4.0, 6.0,
                           2.5, math.radians(270.0), 0.5, 0.01, 0.02, 0.3, 0.002, 0.002, 0.02),
-    "beaufort4": SeaState("beaufort4", 1.6, 11.0, math.radians(225.0), 4, 0.06, 2.2, 1.2,
-                          6.7, math.radians(270.0), 1.2, 0.01, 0.04, 0.5, 0.003, 0.003, 0.03),
+    "beaufort4": SeaState("beaufort4", 1.6, 11.0, math.radians(225.0), 4, 0.06, 3.3, 5.0,
+                          6.7, math.radians(270.0), 1.2, 0.006, 0.04, 0.5, 0.003, 0.003, 0.03),
 }
 
 
@@ -170,10 +170,10 @@ class Environment:
             orbital, slope, slope_rate = swell.sample(t, north_m, east_m)
             drift_n += s.sway_gain * orbital * swell.to_north
             drift_e += s.sway_gain * orbital * swell.to_east
-            # Angle between the swell's travel and the bow: sin(2 beta) makes quartering seas yaw the
-            # boat most and head, following and beam seas least.
+            # beta: swell travel relative to the bow. Along the swell the slope yaws the hull (following
+            # and head seas); across it the orbital motion sways it (beam seas).
             beta = math.atan2(swell.to_east, swell.to_north) - heading_rad
-            d.yaw_rate_rps = s.yaw_gain * slope_rate * math.sin(2.0 * beta)
+            d.yaw_rate_rps = s.yaw_gain * slope_rate * math.cos(beta)
             d.roll_rad = slope * math.sin(beta)
             d.pitch_rad = slope * math.cos(beta)
         else:
