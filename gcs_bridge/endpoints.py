@@ -45,6 +45,7 @@ class Endpoint(abc.ABC):
         self.url = url
         self.stats = EndpointStats()
         self._deliver: Deliver | None = None
+        self._transport: asyncio.BaseTransport | None = None
 
     async def open(self, deliver: Deliver) -> None:
         self._deliver = deliver
@@ -68,6 +69,10 @@ class Endpoint(abc.ABC):
 
     @abc.abstractmethod
     async def close(self) -> None: ...
+
+    @property
+    def is_open(self) -> bool:
+        return self._transport is not None
 
     def __repr__(self) -> str:
         return f"<{type(self).__name__} {self.url}>"
@@ -94,7 +99,6 @@ class _UdpEndpoint(Endpoint):
     def __init__(self, url: str, host: str, port: int) -> None:
         super().__init__(url)
         self.host, self.port = host, port
-        self._transport: asyncio.DatagramTransport | None = None
 
     def _datagram(self, data: bytes, addr) -> None:
         self._received(data, addr)
@@ -211,7 +215,6 @@ class SerialEndpoint(Endpoint):
         self._queue: collections.deque[bytes] = collections.deque()
         self._queue_frames = queue_frames
         self._paused = False
-        self._transport: asyncio.Transport | None = None
 
     async def _open(self) -> None:
         loop = asyncio.get_running_loop()

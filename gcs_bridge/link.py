@@ -104,8 +104,13 @@ class MavlinkLink:
         return cls(mavlink["endpoints"], **options)
 
     async def open(self) -> None:
-        for endpoint in self.endpoints:
-            await endpoint.open(self._deliverer(endpoint))
+        """Open every endpoint; if one fails (port taken, no such device), close the others and raise."""
+        try:
+            for endpoint in self.endpoints:
+                await endpoint.open(self._deliverer(endpoint))
+        except BaseException:
+            await self.close()
+            raise
 
     async def close(self) -> None:
         for endpoint in self.endpoints:

@@ -112,3 +112,10 @@ async def test_consumer_queue_drops_oldest_and_counts(pymavlink_peers):
 def test_duplicate_endpoint_urls_are_refused():
     with pytest.raises(ValueError, match="twice"):
         MavlinkLink(["udpin:127.0.0.1:14550", "udpin:127.0.0.1:14550"])
+
+
+async def test_failed_open_closes_what_was_opened(tmp_path):
+    link = MavlinkLink(["udpin:127.0.0.1:0", f"serial:{tmp_path}/no-such-radio:57600"])
+    with pytest.raises(OSError):
+        await link.open()
+    assert not link.endpoints[0].is_open
