@@ -16,7 +16,7 @@ from typing import Any, Callable, Hashable
 from autopilot.api import CommandResult, Mode, Refusal
 from mavlink_dialect import modes
 
-from .context import SEVERITY_WARNING, Outgoing, ServiceContext, core_mode
+from .context import Outgoing, ServiceContext, core_mode
 from .identity import IdentityService
 from .missions import GLOBAL_FRAMES, LOCAL_FRAMES, MissionService
 from .parameters import ParameterService
@@ -141,7 +141,7 @@ class CommandService:
             out += [Outgoing(msg, command.peer) for msg in reply.messages]
             out += [Outgoing(msg) for msg in reply.broadcast]
         elif result.reason:
-            out += self.ctx.statustext(f"Command refused: {result.reason}", SEVERITY_WARNING, command.peer)
+            out += self.ctx.refusal_text("Command refused", result.reason, command.peer)
         return out
 
     # --- modes, arming, mission ---

@@ -47,6 +47,14 @@ class ServiceContext:
         self.system_id = system_id
         self.component_id = component_id
         self._text_id = 0
+        # Core refusal reasons a service already told the requester this step; the core's matching
+        # REFUSAL event is then not announced a second time.
+        self.announced_refusals: set[str] = set()
+
+    def refusal_text(self, prefix: str, reason: str, to: Hashable | None = None) -> list[Outgoing]:
+        """STATUSTEXT (warning) for a refusal whose reason came from the core."""
+        self.announced_refusals.add(reason)
+        return self.statustext(f"{prefix}: {reason}", SEVERITY_WARNING, to)
 
     def addressed_to_us(self, target_system: int, target_component: int | None = None) -> bool:
         """MAVLink addressing: 0 is broadcast; anything else must be our id."""

@@ -185,8 +185,9 @@ class MissionService:
         self._last_upload = (partner, last_seq, code, mission_type)
         out = [self._ack(partner, peer, code, mission_type)]
         if change.result is not MissionResult.ACCEPTED:
-            item = "" if change.item is None else f" (item {change.item + self._offset})"
-            out += self.ctx.statustext(f"Mission refused{item}: {change.reason}", SEVERITY_WARNING, peer)
+            # The store counts from the first waypoint; say which MAVLink item that is when home is item 0.
+            where = f" (MAVLink item {change.item + self._offset})" if self._offset and change.item is not None else ""
+            out += self.ctx.statustext(f"Mission refused: {change.reason}{where}", SEVERITY_WARNING, peer)
         return out
 
     # --- download ---

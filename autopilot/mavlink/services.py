@@ -17,7 +17,7 @@ import mavlink_dialect
 
 from .announcements import AnnouncementService, heartbeat_on_event, mission_current_on_event
 from .commands import CommandService
-from .context import SEVERITY_WARNING, Outgoing, ServiceContext
+from .context import Outgoing, ServiceContext
 from .identity import IdentityService
 from .manual_control import ManualControlService
 from .missions import MissionService
@@ -94,6 +94,7 @@ class MavlinkServices:
         out += self.parameters.tick(t)
         out += self.manual.tick(t, snap.mode)
         out += self.announcements.tick(t, snap)
+        self.ctx.announced_refusals.clear()
         return out
 
     def take_save_request(self) -> bool:
@@ -104,4 +105,4 @@ class MavlinkServices:
         result = self.missions.set_current(t, msg.seq)
         if result.accepted:
             return [Outgoing(self.telemetry.mission_current(self.core.snapshot()))]
-        return self.ctx.statustext(f"Mission current refused: {result.reason}", SEVERITY_WARNING, sender)
+        return self.ctx.refusal_text("Mission current refused", result.reason, sender)

@@ -55,8 +55,9 @@ class GroundStation:
 
 
 class Harness:
-    def __init__(self, services: MavlinkServices, *stations: GroundStation) -> None:
+    def __init__(self, services: MavlinkServices, *stations: GroundStation, step_core: bool = False) -> None:
         self.services = services
+        self.step_core = step_core   # also step the core (no CAN frames) each tick, as the shell does
         self.stations = {station.name: station for station in (stations or (GroundStation("qgc"),))}
         self.vehicle_mav = mavlink.MAVLink(None, srcSystem=services.ctx.system_id,
                                            srcComponent=services.ctx.component_id)
@@ -91,6 +92,8 @@ class Harness:
             self._deliver(self.services.handle(self.t, parsed, gs.name))
 
     def tick(self) -> None:
+        if self.step_core:
+            self.services.core.step(self.t, [])
         self._deliver(self.services.tick(self.t))
         self.t = round(self.t + TICK, 6)
 

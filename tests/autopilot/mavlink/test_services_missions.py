@@ -6,7 +6,7 @@ import random
 
 import pytest
 
-from autopilot.api import MissionFrame, Mode
+from autopilot.api import MissionFrame
 from autopilot.mavlink import MavlinkServices
 from services_fake_core import FakeCore
 from services_gcs_clients import download, upload, waypoint
