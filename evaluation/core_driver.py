@@ -85,8 +85,9 @@ class CoreDriver:
 class JournalPlayer:
     """Repeats the journalled ground-station calls of a log on a core, message by message."""
 
-    def __init__(self, core: VehicleCore) -> None:
+    def __init__(self, core: VehicleCore, skip_params: frozenset[str] = frozenset()) -> None:
         self.core = core
+        self._skip_params = skip_params  # parameters the replay overrides: their recorded sets are not repeated
         self._upload: list[MissionItem] | None = None
         self._expected = 0
         self.results: list[tuple[float, str, object]] = []  # (t, what, result) of every call made
@@ -100,6 +101,8 @@ class JournalPlayer:
             self.core.note_gcs_heartbeat(t)
         elif kind == "PARAM_SET":
             name = msg.param_id if isinstance(msg.param_id, str) else msg.param_id.decode("ascii")
+            if name in self._skip_params:
+                return
             self._note(t, f"param {name}", self.core.params.set(name, msg.param_value, Mode.MANUAL))
         elif kind == "MISSION_COUNT":
             self._upload, self._expected = [], msg.count

@@ -1,0 +1,125 @@
+"""`seaslug sweep`: many lockstep evaluations over a grid or random sample of conditions, on Dask.
+
+    seaslug sweep --mission bowtie --grid sea_state=calm,beaufort2 --grid L2_TSTAR=8,12,16 --out sweep.csv
+    seaslug sweep --random 20 --range YAW_RATE_K=0:1 --range current_e=-0.3:0.3 --out sweep.parquet
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+from evaluation.arguments import positive_seconds
+from evaluation.sweep import SweepError, grid_conditions, parse_axis, parse_range, run_sweep, sampled_conditions
+
+MAX_LOCAL_WORKERS = 2  # this project's machines have two cores
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--mission", default="trapezoid", help="mission of every run unless an axis sets it")
+    parser.add_argument("--grid", action="append", default=[], metavar="AXIS=V1,V2,...",
+                        help="grid axis: mission, sea_state, current_n, current_e, seed or a PARAMETER (repeatable)")
+    parser.add_argument("--random", type=int, default=None, metavar="N", help="draw N random conditions instead")
+    parser.add_argument("--range", action="append", default=[], metavar="AXIS=LOW:HIGH",
+                        help="numeric axis range for --random (repeatable)")
+    parser.add_argument("--sample-seed", type=int, default=0, help="seed of the random draw")
+    parser.add_argument("--horizon", type=positive_seconds, default=None, metavar="S",
+                        help="mission time limit of each run (default: until the mission completes)")
+    parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                        help="an existing Dask scheduler (tcp://...); default: a local cluster")
+    parser.add_argument("--workers", type=int, default=MAX_LOCAL_WORKERS,
+                        help=f"local cluster worker processes (at most {MAX_LOCAL_WORKERS})")
+    parser.add_argument("--out", type=Path, default=Path("sweep.csv"), help="table: .csv or .parquet")
+    parser.add_argument("--plot", type=Path, default=None, metavar="PNG",
+                        help="summary plot (default: the table's name with .png)")
+
+
+def conditions_from_args(args: argparse.Namespace) -> list[dict]:
+    if args.random is not None:
+        if args.grid:
+            raise SweepError("give either --grid axes or --random with --range axes, not both")
+        if not args.range:
+            raise SweepError("--random needs at least one --range AXIS=LOW:HIGH")
+        return sampled_conditions([parse_range(text) for text in args.range], args.random, args.sample_seed)
+    if args.range:
+        raise SweepError("--range axes need --random N")
+    if not args.grid:
+        raise SweepError("nothing to sweep: give --grid AXIS=V1,V2,... or --random N --range AXIS=LOW:HIGH")
+    return grid_conditions([parse_axis(text) for text in args.grid])
+
+
+def write_table(rows: list[dict], path: Path) -> None:
+    import pandas as pd
+
+    table = pd.DataFrame(rows)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if path.suffix == ".parquet":
+        table.to_parquet(path, index=False)
+    else:
+        table.to_csv(path, index=False)
+
+
+def plot_sweep(rows: list[dict], axes: list[str], path: Path) -> Path:
+    """Crosstrack std and fraction within 2 m of every run against the first swept axis."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    first = axes[0]
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
+    xs = [row.get(first) for row in rows]
+    numeric = all(isinstance(x, (int, float)) for x in xs)
+    positions = xs if numeric else [sorted(set(map(str, xs))).index(str(x)) for x in xs]
+    for ax, key, label in ((left, "crosstrack.std", "crosstrack std (m)"),
+                           (right, "crosstrack.within_2m", "fraction within 2.0 m")):
+        ax.scatter(positions, [row.get(key, math.nan) for row in rows])
+        ax.set_xlabel(first)
+        ax.set_ylabel(label)
+        if not numeric:
+            names = sorted(set(map(str, xs)))
+            ax.set_xticks(range(len(names)), names)
+    fig.suptitle(f"sweep of {len(rows)} runs")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def run(args: argparse.Namespace) -> int:
+    from dask.distributed import Client, LocalCluster
+    from tqdm import tqdm
+
+    from evaluation.runner import EvaluationSpec
+
+    try:
+        conditions = conditions_from_args(args)
+    except SweepError as exc:
+        print(f"seaslug sweep: {exc}", file=sys.stderr)
+        return 2
+    if args.scheduler is None and not 1 <= args.workers <= MAX_LOCAL_WORKERS:
+        print(f"seaslug sweep: --workers must be 1..{MAX_LOCAL_WORKERS}", file=sys.stderr)
+        return 2
+    base = EvaluationSpec(mission=args.mission, horizon_s=args.horizon)
+    cluster = None
+    if args.scheduler is None:
+        # processes, loopback only, no dashboard: nothing listens beyond 127.0.0.1
+        cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
+                               host="127.0.0.1", dashboard_address=None)
+    try:
+        with Client(cluster if cluster is not None else args.scheduler) as client, \
+                tqdm(total=len(conditions), unit="run", desc="sweep", file=sys.stderr) as bar:
+            rows = run_sweep(base, conditions, client, on_done=lambda: bar.update(1))
+    finally:
+        if cluster is not None:
+            cluster.close()
+    write_table(rows, args.out)
+    print(f"wrote {len(rows)} runs to {args.out}")
+    failed = [row for row in rows if row["error"]]
+    for row in failed:
+        print(f"run failed: {row['error']}", file=sys.stderr)
+    axes = list(conditions[0].keys())
+    plot_path = args.plot if args.plot is not None else args.out.with_suffix(".png")
+    print(f"wrote {plot_sweep(rows, axes, plot_path)}")
+    return 1 if failed else 0
