@@ -12,32 +12,19 @@ bad bytes, bad CRCs and refused signatures are counted in `link.stats[url]`, nev
 from __future__ import annotations
 
 import asyncio
-import logging
-import struct
 import time
 from dataclasses import dataclass
 from typing import Callable, Iterable
 
 import mavlink_dialect
 
+from .decoding import LinkStats, PeerDecoder
 from .endpoints import Endpoint, open_endpoint_url
 from .routing import GcsRegistry, Peer, RoutingTable
 
-log = logging.getLogger(__name__)
 mav = mavlink_dialect.mavlink()
 
 SIGNING_EPOCH_UNIX_S = 1420070400  # MAVLink 2 signing timestamps count 10 us from 2015-01-01 UTC
-SIGNATURE_REFUSED = "Invalid signature"  # pymavlink's reason for a refused signature or replay
-
-
-@dataclass
-class LinkStats:
-    messages_in: int = 0
-    bad_data: int = 0            # bad prefix, bad CRC, malformed header or payload
-    signature_refused: int = 0   # unsigned, wrongly signed or replayed while signing is on
-    unknown_messages: int = 0    # valid frames of message ids outside the dialect (still delivered)
-    dropped_in: int = 0          # delivered messages dropped because the consumer fell behind
-    messages_out: int = 0
 
 
 @dataclass(frozen=True)
@@ -79,10 +66,9 @@ class MavlinkLink:
         self.gcs = GcsRegistry(gcs_timeout_s)
         self.radio_status: dict[str, object] = {}  # latest RADIO_STATUS per endpoint URL
         self._by_url = {e.url: e for e in self.endpoints}
-        self._parsers: dict[Peer, object] = {}
         self._queue: asyncio.Queue[Received] = asyncio.Queue(maxsize=receive_queue)
         self._sender = mav.MAVLink(None, srcSystem=system_id, srcComponent=component_id)
-        self._signing = None
+        signing = None
         if signing_key is not None:
             if len(signing_key) != 32:
                 raise ValueError("a MAVLink 2 signing key is 32 bytes")
@@ -92,7 +78,8 @@ class MavlinkLink:
             signing.sign_outgoing = True
             signing.allow_unsigned_callback = _allow_unsigned_radio_status
             signing.timestamp = int((wall_clock() - SIGNING_EPOCH_UNIX_S) * 1e5)
-            self._signing = signing  # shared by every parser, so a replay on another peer is caught too
+        # one signing state for sending and for every peer's parser: a replay via another peer is caught too
+        self._decoder = PeerDecoder(signing)
 
     @classmethod
     def from_config(cls, config, **overrides) -> "MavlinkLink":
@@ -178,43 +165,14 @@ class MavlinkLink:
             endpoint.send(wire)
             self.stats[endpoint.url].messages_out += 1
 
-    def _new_parser(self):
-        parser = mav.MAVLink(None)
-        parser.robust_parsing = True  # bad bytes come back as BAD_DATA instead of exceptions
-        if self._signing is not None:
-            parser.signing = self._signing
-        return parser
-
     def _deliverer(self, endpoint: Endpoint):
-        def deliver(data: bytes, address) -> None:
-            self._parse(endpoint.url, Peer(endpoint.url, address), data, endpoint.datagrams)
-        return deliver
+        stats = self.stats[endpoint.url]
 
-    def _parse(self, url: str, peer: Peer, data: bytes, datagrams: bool) -> None:
-        stats = self.stats[url]
-        parser = self._parsers.get(peer)
-        if parser is None:
-            parser = self._parsers[peer] = self._new_parser()
-        try:
-            messages = parser.parse_buffer(data) or []
-        except (mav.MAVError, struct.error, ValueError, IndexError) as exc:
-            # robust_parsing covers framing; a payload pymavlink cannot unpack still lands here
-            log.info("%s: unparseable bytes from %s: %s", url, peer.address, exc)
-            stats.bad_data += 1
-            self._parsers[peer] = self._new_parser()
-            return
-        for message in messages:
-            if message.get_type() == "BAD_DATA":
-                if message.reason == SIGNATURE_REFUSED:
-                    stats.signature_refused += 1
-                else:
-                    stats.bad_data += 1
-                continue
-            self._accept(stats, message, peer)
-        if datagrams and parser.buf_len() > 0:
-            # a datagram ended mid-frame: its tail must not glue onto the next datagram
-            stats.bad_data += 1
-            self._parsers[peer] = self._new_parser()
+        def deliver(data: bytes, address) -> None:
+            peer = Peer(endpoint.url, address)
+            for message in self._decoder.decode(peer, data, stats, datagram=endpoint.datagrams):
+                self._accept(stats, message, peer)
+        return deliver
 
     def _accept(self, stats: LinkStats, message, peer: Peer) -> None:
         stats.messages_in += 1

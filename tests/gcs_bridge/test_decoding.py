@@ -1,0 +1,56 @@
+"""PeerDecoder against hostile bytes: never raises, never loses a well-formed frame in its own datagram."""
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from gcs_bridge.decoding import LinkStats, PeerDecoder
+from gcs_bridge.routing import Peer
+
+from conftest import MAV
+
+PEER_A = Peer("udpin:127.0.0.1:14550", ("127.0.0.1", 40001))
+PEER_B = Peer("udpin:127.0.0.1:14550", ("127.0.0.1", 40002))
+SERIAL = Peer("serial:/dev/ttyUSB0:57600", "/dev/ttyUSB0")
+
+
+def frame(depth: float) -> bytes:
+    return bytes(MAV.MAVLink_dst800_message(1.0, 2.0, depth).pack(MAV.MAVLink(None, 255, 190)))
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.binary(max_size=300), max_size=8))
+def test_garbage_datagrams_never_hide_the_next_good_one(garbage):
+    decoder, stats = PeerDecoder(), LinkStats()
+    for index, junk in enumerate(garbage):
+        decoder.decode(PEER_A, junk, stats, datagram=True)
+        decoded = decoder.decode(PEER_A, frame(float(index)), stats, datagram=True)
+        assert [m.depth for m in decoded] == [float(index)]
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.binary(max_size=2000), st.integers(min_value=1, max_value=64))
+def test_stream_garbage_never_raises_and_resynchronises(junk, chunk):
+    decoder, stats = PeerDecoder(), LinkStats()
+    # garbage without start markers, then frames: everything after the junk must come through
+    junk = junk.replace(b"\xfd", b"").replace(b"\xfe", b"")
+    stream = junk + b"".join(frame(float(i)) for i in range(3))
+    decoded = []
+    for start in range(0, len(stream), chunk):
+        decoded += decoder.decode(SERIAL, stream[start:start + chunk], stats, datagram=False)
+    assert [m.depth for m in decoded] == [0.0, 1.0, 2.0]
+    assert (stats.bad_data > 0) == bool(junk)  # counted per chunk it arrived in
+
+
+def test_a_cut_frame_from_one_peer_does_not_corrupt_another():
+    decoder, stats = PeerDecoder(), LinkStats()
+    whole = frame(7.0)
+    assert decoder.decode(PEER_A, whole[:10], stats, datagram=False) == []
+    assert [m.depth for m in decoder.decode(PEER_B, whole, stats, datagram=False)] == [7.0]
+    assert [m.depth for m in decoder.decode(PEER_A, whole[10:], stats, datagram=False)] == [7.0]
+
+
+def test_unknown_message_ids_are_delivered_and_counted_as_messages():
+    decoder, stats = PeerDecoder(), LinkStats()
+    wire = bytearray(frame(1.0))
+    wire[7:10] = (60999).to_bytes(3, "little")  # an id no dialect defines
+    decoded = decoder.decode(PEER_A, bytes(wire), stats, datagram=True)
+    assert [m.get_type() for m in decoded] == ["UNKNOWN_60999"]
