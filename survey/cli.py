@@ -129,7 +129,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 
 def _generate(args: argparse.Namespace) -> Mission:
-    spacing = getattr(args, "spacing", None) or (spacing_for(args.density) if hasattr(args, "density") else None)
+    spacing = None
+    if hasattr(args, "density"):
+        spacing = args.spacing if args.spacing is not None else spacing_for(args.density)
     if args.kind == "lawnmower":
         mission = lawnmower_over(load_mission(args.polygon), spacing, args.heading)
     elif args.kind == "rectangle":
@@ -169,9 +171,9 @@ def _print_preview(args: argparse.Namespace, mission: Mission) -> None:
 
 
 async def _with_boat(args: argparse.Namespace) -> int:
+    mission = load_mission(args.file) if args.action == "upload" else None  # a bad file fails before connecting
     async with connect(args.url, args.timeout) as boat:
         if args.action == "upload":
-            mission = load_mission(args.file)
             await boat.upload(mission, args.capacity, verify=not args.no_verify)
             print(f"uploaded {len(mission)} items from {args.file}" + ("" if args.no_verify else " and verified them"))
         elif args.action == "download":
