@@ -54,3 +54,12 @@ def test_unknown_message_ids_are_delivered_and_counted_as_messages():
     wire[7:10] = (60999).to_bytes(3, "little")  # an id no dialect defines
     decoded = decoder.decode(PEER_A, bytes(wire), stats, datagram=True)
     assert [m.get_type() for m in decoded] == ["UNKNOWN_60999"]
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.binary(max_size=1000))
+def test_stream_with_fake_start_markers_recovers_within_one_max_frame(junk):
+    decoder, stats = PeerDecoder(), LinkStats()
+    # a fake header can swallow at most one maximal frame (280 bytes); 20 frames are 480 bytes
+    decoded = decoder.decode(SERIAL, junk + b"".join(frame(float(i)) for i in range(20)), stats, datagram=False)
+    assert decoded and decoded[-1].get_type() == "DST800" and decoded[-1].depth == 19.0
