@@ -256,8 +256,6 @@ class CommandService:
             return _ok(self.identity.autopilot_version())
         if msg_id == m.MAVLINK_MSG_ID_HEARTBEAT:
             return _ok(self.identity.heartbeat(snap))
-        if msg_id == m.MAVLINK_MSG_ID_CURRENT_MODE:
-            return _ok(self.identity.current_mode(snap))
         if msg_id == m.MAVLINK_MSG_ID_AVAILABLE_MODES:
             wanted = int(index) if math.isfinite(index) else 0
             found = self.identity.available_modes(wanted)

@@ -62,10 +62,11 @@ class IdentityService:
     def tick(self, t: float, snap: VehicleSnapshot) -> list[Outgoing]:
         if self._next_heartbeat is not None and t < self._next_heartbeat:
             return []
-        return self.beat_now(t, snap)
+        self._next_heartbeat = t + HEARTBEAT_PERIOD_S
+        return [Outgoing(self.heartbeat(snap))]
 
-    def beat_now(self, t: float, snap: VehicleSnapshot) -> list[Outgoing]:
-        """A HEARTBEAT now (also on a mode change, so QGC's mode validation sees it at once)."""
+    def mode_changed(self, t: float, snap: VehicleSnapshot) -> list[Outgoing]:
+        """HEARTBEAT and CURRENT_MODE at once, so QGC's mode validation sees the change."""
         self._next_heartbeat = t + HEARTBEAT_PERIOD_S
         return [Outgoing(self.heartbeat(snap)), Outgoing(self.current_mode(snap))]
 

@@ -35,7 +35,7 @@ class MavlinkServices:
         self.core = core
         self.ctx = ServiceContext(core, mav, mavlink, identity_profile(profile), system_id, component_id)
         self.identity = IdentityService(self.ctx)
-        self.telemetry = TelemetryService(self.ctx, telemetry)
+        self.telemetry = TelemetryService(self.ctx, telemetry, self.identity)
         self.missions = MissionService(self.ctx)
         self.parameters = ParameterService(self.ctx, telemetry)
         self.commands = CommandService(self.ctx, self.identity, self.telemetry, self.missions, self.parameters)
@@ -84,7 +84,7 @@ class MavlinkServices:
             beat_now |= heartbeat_on_event(event)
             mission_current_now |= mission_current_on_event(event)
         if beat_now:
-            out += self.identity.beat_now(t, snap)
+            out += self.identity.mode_changed(t, snap)
         else:
             out += self.identity.tick(t, snap)
         if mission_current_now:

@@ -19,6 +19,7 @@ from autopilot.api import Mode, VehicleSnapshot
 from mavlink_dialect import units
 
 from .context import SEVERITY_WARNING, Outgoing, ServiceContext
+from .identity import IdentityService
 
 UINT16_UNKNOWN = 65535
 INT16_UNKNOWN = 32767
@@ -34,12 +35,13 @@ SENSOR_BITS = {
 }
 CONTROL_BITS = ("MAV_SYS_STATUS_SENSOR_YAW_POSITION", "MAV_SYS_STATUS_SENSOR_XY_POSITION_CONTROL")
 
-# message name -> Hz, per stream set. HEARTBEAT and CURRENT_MODE come from the identity service.
+# message name -> Hz, per stream set. HEARTBEAT (1 Hz) comes from the identity service, which also
+# sends CURRENT_MODE on every mode change.
 STREAM_SETS: dict[str, dict[str, float]] = {
     "radio": {
         "SYS_STATUS": 1, "GPS_RAW_INT": 2, "GLOBAL_POSITION_INT": 4, "ATTITUDE": 4, "VFR_HUD": 4,
         "NAV_CONTROLLER_OUTPUT": 2, "MISSION_CURRENT": 1, "HOME_POSITION": 0.2, "BATTERY_STATUS": 0.5,
-        "SYSTEM_TIME": 1, "EXTENDED_SYS_STATE": 1,
+        "SYSTEM_TIME": 1, "EXTENDED_SYS_STATE": 1, "CURRENT_MODE": 0.5,
         "MAIN_POWER": 2, "WSO100": 1, "DST800": 1, "BASIC_STATE2": 1,
     },
     "satellite": {
@@ -49,7 +51,7 @@ STREAM_SETS: dict[str, dict[str, float]] = {
     "full": {
         "SYS_STATUS": 2, "GPS_RAW_INT": 5, "GLOBAL_POSITION_INT": 5, "ATTITUDE": 10, "VFR_HUD": 10,
         "NAV_CONTROLLER_OUTPUT": 2, "MISSION_CURRENT": 1, "HOME_POSITION": 0.5, "BATTERY_STATUS": 1,
-        "SYSTEM_TIME": 1, "EXTENDED_SYS_STATE": 1,
+        "SYSTEM_TIME": 1, "EXTENDED_SYS_STATE": 1, "CURRENT_MODE": 0.5,
         "MAIN_POWER": 2, "WSO100": 1, "DST800": 1, "BASIC_STATE2": 1,
     },
 }
@@ -60,7 +62,8 @@ DATA_STREAMS: dict[str, tuple[str, ...]] = {
     "MAV_DATA_STREAM_POSITION": ("GLOBAL_POSITION_INT",),
     "MAV_DATA_STREAM_EXTRA1": ("ATTITUDE",),
     "MAV_DATA_STREAM_EXTRA2": ("VFR_HUD",),
-    "MAV_DATA_STREAM_EXTRA3": ("BATTERY_STATUS", "SYSTEM_TIME", "EXTENDED_SYS_STATE", "HOME_POSITION"),
+    "MAV_DATA_STREAM_EXTRA3": ("BATTERY_STATUS", "SYSTEM_TIME", "EXTENDED_SYS_STATE", "HOME_POSITION",
+                               "CURRENT_MODE"),
     "MAV_DATA_STREAM_RAW_SENSORS": ("MAIN_POWER", "WSO100", "DST800"),
     "MAV_DATA_STREAM_RAW_CONTROLLER": ("BASIC_STATE2",),
 }
@@ -93,7 +96,7 @@ def _milli(value: float, limit: int = UINT16_UNKNOWN - 1) -> int:
 
 
 class TelemetryService:
-    def __init__(self, ctx: ServiceContext, stream_set: str) -> None:
+    def __init__(self, ctx: ServiceContext, stream_set: str, identity: IdentityService) -> None:
         if stream_set not in STREAM_SETS:
             raise ValueError(f"unknown telemetry stream set {stream_set!r}; choose one of {sorted(STREAM_SETS)}")
         self.ctx = ctx
@@ -105,6 +108,7 @@ class TelemetryService:
             "BATTERY_STATUS": self._battery_status, "SYSTEM_TIME": self._system_time,
             "EXTENDED_SYS_STATE": self._extended_sys_state, "MAIN_POWER": self._main_power,
             "WSO100": self._wso100, "DST800": self._dst800, "BASIC_STATE2": self._basic_state2,
+            "CURRENT_MODE": lambda snap: [identity.current_mode(snap)],
         }
         self.ids = {getattr(ctx.mavlink, f"MAVLINK_MSG_ID_{name}"): name for name in self.builders}
         self.default_intervals = {name: 1.0 / hz for name, hz in STREAM_SETS[stream_set].items()}
