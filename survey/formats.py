@@ -200,7 +200,10 @@ def csv_text(mission: Mission) -> str:
 
 
 def parse_csv(text: str, source: str = "csv") -> Mission:
-    rows = [row for row in csv.reader(io.StringIO(text)) if row and any(cell.strip() for cell in row)]
+    try:
+        rows = [row for row in csv.reader(io.StringIO(text)) if row and any(cell.strip() for cell in row)]
+    except csv.Error as exc:  # e.g. a stray carriage return inside a field
+        raise MissionError(f"{source} is not readable CSV ({exc})") from None
     if not rows:
         raise MissionError(f"{source} has no waypoints")
     header = tuple(cell.strip().lower() for cell in rows[0])
