@@ -56,9 +56,11 @@ def load_config(path: str | Path | None = None, overrides: dict[str, Any] | None
     data = tomllib.loads(default_config_text())
     if path is not None:
         try:
-            text = Path(path).read_text()
+            text = Path(path).read_text(encoding="utf-8")
         except OSError as exc:
             raise ConfigError(f"cannot read configuration file {path}: {exc.strerror}") from exc
+        except UnicodeDecodeError as exc:
+            raise ConfigError(f"configuration file {path} is not UTF-8 text: {exc}") from exc
         try:
             user = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
