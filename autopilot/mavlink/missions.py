@@ -7,6 +7,7 @@
 - Atomic: items are collected in a buffer and handed to `MissionStore.replace` only when complete;
   its refusal is the MISSION_ACK result, and the stored mission is then untouched.
 - One transfer at a time: another ground station gets MAV_MISSION_DENIED until it ends.
+- A lone MISSION_ITEM(_INT) with current = 2 is ArduPilot's guided go-to: `core.reposition`.
 - In the rover profile MAVLink item 0 is home (ArduPilot): downloads start with it, uploads drop it,
   and every sequence number the core sees is shifted by one.
 """
@@ -25,6 +26,7 @@ ITEM_TIMEOUT_S = 0.25        # waiting for a requested item
 MAX_RETRIES = 5
 
 MAV_CMD_NAV_WAYPOINT = 16
+GUIDED_GOTO = 2   # MISSION_ITEM.current value ArduPilot uses for "go to this point now"
 GLOBAL_FRAMES = frozenset({0, 3, 5, 6, 10, 11})   # x, y in degrees (degE7 on the *_INT messages)
 LOCAL_FRAMES = frozenset({1, 7, 8, 9})            # x, y in metres (m * 1e4 on the *_INT messages)
 
@@ -149,6 +151,8 @@ class MissionService:
         partner = (msg.get_srcSystem(), msg.get_srcComponent())
         mission_type = getattr(msg, "mission_type", 0)
         upload = self._upload
+        if msg.current == GUIDED_GOTO and (upload is None or upload.partner != partner):
+            return self._guided_goto(t, msg, partner, peer, is_int)
         if upload is None or upload.partner != partner:
             if self._last_upload and self._last_upload[:2] == (partner, msg.seq):
                 # Our final ack was lost and the ground station re-sent its last item.
@@ -178,6 +182,20 @@ class MissionService:
                       for i, it in enumerate(kept)]
         return self._finish(partner, peer, upload.mission_type, self.ctx.core.mission.replace(renumbered),
                             upload.count - 1)
+
+    def _guided_goto(self, t: float, msg: Any, partner: tuple[int, int], peer: Hashable, is_int: bool) -> list[Outgoing]:
+        """ArduPilot's guided "go to": a lone item with current = 2 (QGC's APM plugin may send it)."""
+        m = self.ctx.mavlink
+        mission_type = getattr(msg, "mission_type", 0)
+        if msg.frame not in GLOBAL_FRAMES:
+            return [self._ack(partner, peer, m.MAV_MISSION_UNSUPPORTED_FRAME, mission_type),
+                    *self.ctx.statustext(f"Go-to refused: frame {msg.frame} is not a global frame",
+                                         SEVERITY_WARNING, peer)]
+        result = self.ctx.core.reposition(t, _from_wire(msg.x, msg.frame, is_int), _from_wire(msg.y, msg.frame, is_int))
+        if result.accepted:
+            return [self._ack(partner, peer, m.MAV_MISSION_ACCEPTED, mission_type)]
+        return [self._ack(partner, peer, m.MAV_MISSION_ERROR, mission_type),
+                *self.ctx.refusal_text("Go-to refused", result.reason, peer)]
 
     def _finish(self, partner: tuple[int, int], peer: Hashable, mission_type: int, change: Any,
                 last_seq: int) -> list[Outgoing]:

@@ -6,7 +6,7 @@ import random
 
 import pytest
 
-from autopilot.api import MissionFrame
+from autopilot.api import CommandResult, MissionFrame, Refusal
 from autopilot.mavlink import MavlinkServices
 from services_fake_core import FakeCore
 from services_gcs_clients import download, upload, waypoint
@@ -220,3 +220,23 @@ def test_messages_for_another_system_are_ignored():
     h.send(h.gcs.mav.mission_request_list_encode(7, 1, 0))
     assert h.gcs.inbox == []
 
+
+
+def test_guided_goto_item_repositions():
+    core, h = make()
+    goto = h.gcs.mav.mission_item_int_encode(1, 1, 0, 0, 16, 2, 1, 0, 0, 0, math.nan, 369700000, -1220100000, 0.0, 0)
+    h.send(goto)
+    assert h.gcs.received("MISSION_ACK")[0].type == mavlink.MAV_MISSION_ACCEPTED
+    assert core.called("reposition") == [(0.0, pytest.approx(36.97), pytest.approx(-122.01))]
+    assert core.mission.replacements == 0
+
+
+def test_guided_goto_refusals():
+    core, h = make()
+    local = h.gcs.mav.mission_item_int_encode(1, 1, 0, mavlink.MAV_FRAME_LOCAL_NED, 16, 2, 1, 0, 0, 0, 0, 10, 10, 0, 0)
+    h.send(local)
+    core.refusals["reposition"] = CommandResult.refused(Refusal.TEMPORARILY_REJECTED, "no position fix")
+    h.send(h.gcs.mav.mission_item_int_encode(1, 1, 0, 0, 16, 2, 1, 0, 0, 0, 0, 369700000, -1220100000, 0, 0))
+    assert [a.type for a in h.gcs.received("MISSION_ACK")] == [mavlink.MAV_MISSION_UNSUPPORTED_FRAME,
+                                                               mavlink.MAV_MISSION_ERROR]
+    assert h.gcs.texts()[-1] == "Go-to refused: no position fix"
