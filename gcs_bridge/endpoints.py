@@ -143,6 +143,8 @@ class UdpOutEndpoint(_UdpEndpoint):
         self._sendto(frame, None)  # connected socket: the one peer
 
     def peers(self) -> list:
+        if self._transport is not None:
+            return [self._transport.get_extra_info("peername")[:2]]  # resolved, as replies report it
         return [(self.host, self.port)]
 
 

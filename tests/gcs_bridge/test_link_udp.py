@@ -119,3 +119,14 @@ async def test_failed_open_closes_what_was_opened(tmp_path):
     with pytest.raises(OSError):
         await link.open()
     assert not link.endpoints[0].is_open
+
+
+async def test_udpout_by_hostname_reports_the_resolved_peer(pymavlink_peers):
+    gcs = pymavlink_peers("udpin:127.0.0.1:0")
+    port = gcs.port.getsockname()[1]
+    async with MavlinkLink([f"udpout:127.1:{port}"]) as link:  # resolves to 127.0.0.1
+        link.send(MAV.MAVLink_dst800_message(0.0, 0.0, 1.0))
+        assert (await recv_type(gcs, "DST800")).depth == 1.0
+        gcs_heartbeat(gcs)
+        received = await next_of_type(link, "HEARTBEAT")
+        assert link.endpoints[0].peers() == [received.peer.address]
