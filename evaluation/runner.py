@@ -202,7 +202,7 @@ def _fly(plant, core, driver, logger, name, waypoints_ne, start, horizon, progre
         leg.append(steering_to if in_auto else NO_LEG)
     return make_record(name, np.arange(len(north)) * PERIOD_S, north, east, leg, (0.0, 0.0), waypoints_ne,
                        switches, energy_wh=_energy_wh(plant.truth) - energy_start, completed=completed,
-                       wall_s=time.perf_counter() - wall_start)
+                       wall_s=time.perf_counter() - wall_start, simulated_s=tick * PERIOD_S)
 
 
 def _energy_wh(truth) -> float:

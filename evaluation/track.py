@@ -26,6 +26,7 @@ class TrackRecord:
     energy_wh: float              # drawn from the batteries during the run
     completed: bool               # the mission reported complete (else the horizon ended it)
     wall_s: float                 # wall-clock time the run took
+    simulated_s: float            # simulated time of the whole run, the wait for a fix included
 
     @property
     def path_crosstrack(self) -> np.ndarray:
@@ -62,18 +63,18 @@ class TrackRecord:
             "waypoints_reached": len(self.switches),
             "waypoints_total": len(self.waypoints_ne),
             "completed": self.completed,
-            "speedup": self.duration_s / self.wall_s if self.wall_s > 0 else math.nan,
+            "speedup": self.simulated_s / self.wall_s if self.wall_s > 0 else math.nan,
         }
 
 
 def make_record(mission: str, t: Sequence[float], north: Sequence[float], east: Sequence[float],
                 leg: Sequence[int], start_ne: tuple[float, float], waypoints_ne: list[tuple[float, float]],
                 switches: list[tuple[float, float, float]], energy_wh: float, completed: bool,
-                wall_s: float) -> TrackRecord:
+                wall_s: float, simulated_s: float) -> TrackRecord:
     """A record from per-tick samples; `leg` is the waypoint index steered to (out of range = NO_LEG)."""
     legs = np.asarray(leg, dtype=int)
     legs = np.where((legs >= 0) & (legs < len(waypoints_ne)), legs, NO_LEG)
     north_a, east_a = np.asarray(north, dtype=float), np.asarray(east, dtype=float)
     errors = track_crosstrack(mission_legs(start_ne, waypoints_ne), legs, north_a, east_a)
     return TrackRecord(mission, np.asarray(t, dtype=float), north_a, east_a, legs, errors, start_ne,
-                       list(waypoints_ne), list(switches), energy_wh, completed, wall_s)
+                       list(waypoints_ne), list(switches), energy_wh, completed, wall_s, simulated_s)

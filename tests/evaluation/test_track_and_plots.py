@@ -17,14 +17,14 @@ def l_shaped_run(offset_m: float = 0.5):
     t, north, east, leg = zip(*samples)
     switches = [(99.0, offset_m, -1.0), (199.0, 99.0, -offset_m)]
     return make_record("synthetic", t, north, east, leg, (0.0, -100.0), [(0.0, 0.0), (100.0, 0.0)], switches,
-                       energy_wh=12.5, completed=True, wall_s=2.0)
+                       energy_wh=12.5, completed=True, wall_s=2.0, simulated_s=220.0)
 
 
 def test_summary_has_the_issue_keys_and_values():
     summary = l_shaped_run().summary()
     assert summary["mission"] == "synthetic"
     assert summary["waypoints_reached"] == 2 and summary["waypoints_total"] == 2
-    assert summary["duration_s"] == 200.0 and summary["speedup"] == pytest.approx(100.0)
+    assert summary["duration_s"] == 200.0 and summary["speedup"] == pytest.approx(110.0)
     assert summary["energy_wh"] == 12.5
     first_below_2m = next(k for k in range(100) if 5.0 * math.exp(-k / 10.0) + 0.5 < 2.0)
     assert summary["acquired_s"] == 100.0 + first_below_2m  # the approach to WP0 never counts

@@ -1,0 +1,142 @@
+"""Performance figures of the control loop and links, each measured here and now (printed, never asserted).
+
+- `lockstep_figures`: the core's step compute time per tick (median, p99) while it flies a mission
+  against the plant, and the full-stack lockstep speed-up (plant + core + CAN codecs per simulated s).
+- `realtime_figures`: the lead's `AutopilotShell` at 100 Hz for a few seconds against the plant on
+  an in-process python-can `virtual` bus, with a loopback MAVLink link and the datalogger wired in:
+  loop lateness (median, p99), skipped ticks, and the CPU share of the autopilot's steps and of the
+  whole process (plant included).
+- `stream_figures`: downlink bytes per second of each telemetry stream set, by the MAVLink services
+  engineer's `autopilot.mavlink.bench_streams.measure`.
+"""
+from __future__ import annotations
+
+import asyncio
+import socket
+import tempfile
+import time
+import uuid
+
+from autopilot.loop_timing import DeadlineSchedule, TimingStats
+from evaluation.core_driver import CoreDriver
+from evaluation.runner import (GCS_HEARTBEAT_TICKS, PERIOD_S, EvaluationSpec, _make_core, _make_plant,
+                               evaluate, mission_items, resolve_mission)
+
+
+def _fly_until_fix(plant, core, driver) -> tuple[int, list]:
+    tick, actuators = 0, []
+    while not core.snapshot().position_fix:
+        t = tick * PERIOD_S
+        if tick % GCS_HEARTBEAT_TICKS == 0:
+            driver.gcs_heartbeat(t)
+        actuators = core.step(t, plant.step(t, actuators))
+        tick += 1
+    return tick, actuators
+
+
+def lockstep_figures(mission: str = "trapezoid", seconds: float = 300.0) -> dict[str, float]:
+    """Core step compute time in Auto, and the speed-up of a full `evaluate` over `seconds` of mission."""
+    name, waypoints, start = resolve_mission(mission)
+    spec = EvaluationSpec(mission=mission)
+    plant, core = _make_plant(spec, start), _make_core()
+    driver = CoreDriver(core, None)
+    driver.upload_mission(0.0, mission_items(waypoints))
+    tick, actuators = _fly_until_fix(plant, core, driver)
+    driver.set_actuators_enabled(tick * PERIOD_S, True)
+    driver.start_mission(tick * PERIOD_S, 0)
+    stats = TimingStats(capacity=round(seconds / PERIOD_S))
+    clock = time.perf_counter
+    for _ in range(round(seconds / PERIOD_S)):
+        t = tick * PERIOD_S
+        if tick % GCS_HEARTBEAT_TICKS == 0:
+            driver.gcs_heartbeat(t)
+        frames = plant.step(t, actuators)
+        started = clock()
+        actuators = core.step(t, frames)
+        stats.record(clock() - started, 0.0)
+        tick += 1
+    summary = stats.summary()
+    record = evaluate(EvaluationSpec(mission=mission, horizon_s=seconds))
+    return {"control_step_median_ms": summary["compute_median_ms"], "control_step_p99_ms": summary["compute_p99_ms"],
+            "lockstep_speedup": record.summary()["speedup"], "lockstep_mission_s": record.duration_s}
+
+
+def _free_loopback_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+async def _realtime(seconds: float, log_dir: str) -> dict[str, float]:
+    import can
+
+    from autopilot.mavlink import MavlinkServices
+    from autopilot.shell import AutopilotShell
+    from evaluation.datalogger import Datalogger
+    from evaluation.shell_logging import ShellRecorder, recorded_bus, recorded_link
+    from gcs_bridge.link import MavlinkLink
+
+    name, waypoints, start = resolve_mission("trapezoid")
+    plant, core = _make_plant(EvaluationSpec(), start), _make_core()
+    channel = f"bench-{uuid.uuid4().hex}"  # a private in-process virtual bus
+    plant_bus = can.Bus(interface="virtual", channel=channel, receive_own_messages=False)
+    shell_bus = can.Bus(interface="virtual", channel=channel, receive_own_messages=False)
+    link = MavlinkLink([f"udpin:127.0.0.1:{_free_loopback_port()}"])
+    logger = Datalogger(log_dir, epoch_s=time.time(), fsync=True, prefix="bench")
+    recorder = ShellRecorder(logger, core)
+    services = MavlinkServices(core)
+    shell = AutopilotShell(core, services, recorded_bus(shell_bus, recorder), recorded_link(link, recorder),
+                           after_step=recorder.after_step)
+    stop = asyncio.Event()
+
+    async def plant_loop() -> None:
+        schedule = DeadlineSchedule(PERIOD_S, start=time.monotonic())
+        tick = 0
+        while not stop.is_set():
+            delay = schedule.due() - time.monotonic()
+            await asyncio.sleep(max(0.0, delay))
+            received = []
+            while (frame := plant_bus.recv(timeout=0.0)) is not None:
+                received.append(frame)
+            for frame in plant.step(tick * PERIOD_S, received):
+                plant_bus.send(frame)
+            if tick % GCS_HEARTBEAT_TICKS == 0:
+                core.note_gcs_heartbeat(shell.clock() - shell_started)
+            tick += 1
+            schedule.advance(time.monotonic())
+
+    await link.open()
+    shell_started = shell.clock()
+    cpu_start, wall_start = time.process_time(), time.monotonic()
+    try:
+        plant_task = asyncio.create_task(plant_loop())
+        shell_task = asyncio.create_task(shell.run(stop))
+        await asyncio.sleep(seconds)
+        stop.set()
+        timing = await shell_task
+        await plant_task
+    finally:
+        cpu, wall = time.process_time() - cpu_start, time.monotonic() - wall_start
+        await link.close()
+        logger.close()
+        plant_bus.shutdown()
+        shell_bus.shutdown()
+    summary = timing.summary()
+    return {"realtime_steps": summary["steps"], "lateness_median_ms": summary["lateness_median_ms"],
+            "lateness_p99_ms": summary["lateness_p99_ms"], "realtime_compute_p99_ms": summary["compute_p99_ms"],
+            "autopilot_cpu_share": sum(timing.compute_s) / wall, "process_cpu_share": cpu / wall,
+            "datalogger_bytes_per_s": logger.status().bytes_written / wall,
+            "datalogger_error": logger.status().error or ""}
+
+
+def realtime_figures(seconds: float = 5.0) -> dict[str, float]:
+    with tempfile.TemporaryDirectory(prefix="seaslug-bench-") as log_dir:
+        return asyncio.run(_realtime(seconds, log_dir))
+
+
+def stream_figures(seconds: float = 60.0) -> dict[str, float]:
+    from autopilot.mavlink.bench_streams import measure
+    from autopilot.mavlink.telemetry import STREAM_SETS
+
+    return {f"mavlink_{stream_set}_bytes_per_s": sum(measure(stream_set, seconds)[0].values()) / seconds
+            for stream_set in STREAM_SETS}
