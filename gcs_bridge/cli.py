@@ -13,7 +13,7 @@ import asyncio
 import signal
 import sys
 
-from .endpoints import open_endpoint_url
+from .endpoints import endpoint_from_url
 from .link import MavlinkLink
 
 
@@ -32,8 +32,8 @@ class Bridge:
     def __init__(self, urls: list[str], *, serial_queue_frames: int = 100) -> None:
         """ValueError, naming the URL, for a malformed endpoint."""
         self.link = MavlinkLink([
-            open_endpoint_url(url, queue_frames=serial_queue_frames) if url.startswith("serial:")
-            else open_endpoint_url(url)
+            endpoint_from_url(url, queue_frames=serial_queue_frames) if url.startswith("serial:")
+            else endpoint_from_url(url)
             for url in urls])
 
     async def run(self, stop: asyncio.Event, on_ready=lambda: None) -> None:

@@ -1,6 +1,6 @@
 """MAVLink byte endpoints selected by a URL string, after python-can's BusABC idea.
 
-    endpoint = open_endpoint_url("udpout:127.0.0.1:14550")   # or udpin:HOST:PORT, serial:DEVICE:BAUD
+    endpoint = endpoint_from_url("udpout:127.0.0.1:14550")   # or udpin:HOST:PORT, serial:DEVICE:BAUD
     await endpoint.open(deliver)        # deliver(data: bytes, address) is called for every chunk read
     endpoint.send(frame)                # to every peer; never blocks the caller
     endpoint.send(frame, address)       # to one peer
@@ -255,7 +255,7 @@ class SerialEndpoint(Endpoint):
         self._queue.clear()
 
 
-def open_endpoint_url(url: str, **options) -> Endpoint:
+def endpoint_from_url(url: str, **options) -> Endpoint:
     """Build an endpoint from `udpout:HOST:PORT`, `udpin:HOST:PORT` or `serial:DEVICE:BAUD`.
 
     ValueError names what is wrong with a malformed URL.

@@ -19,7 +19,7 @@ from typing import Callable, Iterable
 import mavlink_dialect
 
 from .decoding import LinkStats, PeerDecoder
-from .endpoints import Endpoint, open_endpoint_url
+from .endpoints import Endpoint, endpoint_from_url
 from .routing import GcsRegistry, Peer, RoutingTable
 
 mav = mavlink_dialect.mavlink()
@@ -57,7 +57,7 @@ class MavlinkLink:
                  signing_key: bytes | None = None, signing_link_id: int = 0,
                  clock: Callable[[], float] = time.monotonic, wall_clock: Callable[[], float] = time.time,
                  gcs_timeout_s: float = 5.0, receive_queue: int = 1000) -> None:
-        self.endpoints = [e if isinstance(e, Endpoint) else open_endpoint_url(e) for e in endpoints]
+        self.endpoints = [e if isinstance(e, Endpoint) else endpoint_from_url(e) for e in endpoints]
         if len({e.url for e in self.endpoints}) != len(self.endpoints):
             raise ValueError("the same endpoint URL is given twice")
         self.clock = clock

@@ -130,3 +130,18 @@ async def test_udpout_by_hostname_reports_the_resolved_peer(pymavlink_peers):
         gcs_heartbeat(gcs)
         received = await next_of_type(link, "HEARTBEAT")
         assert link.endpoints[0].peers() == [received.peer.address]
+
+
+@pytest.mark.parametrize("url,reason", [
+    ("udp:127.0.0.1:14550", "unknown scheme"),
+    ("udpout127.0.0.1", "expected SCHEME"),
+    ("udpout:127.0.0.1", "expected udpout:HOST_OR_DEVICE:NUMBER"),
+    ("udpin:127.0.0.1:port", "not a port/baud number"),
+    ("udpin:127.0.0.1:70000", "out of range"),
+    ("serial:/dev/ttyUSB0:0", "baud rate must be positive"),
+])
+def test_malformed_endpoint_urls_are_refused_with_a_reason(url, reason):
+    from gcs_bridge.endpoints import endpoint_from_url
+
+    with pytest.raises(ValueError, match=reason):
+        endpoint_from_url(url)
