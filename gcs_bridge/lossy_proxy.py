@@ -151,12 +151,17 @@ class LossyUdpProxy:
             stats.dropped += 1
         elif fate == HOLD:
             stats.held += 1
-            self._held.append(_Held(self.model.stall_end(now), direction, data, send))
-            if self._release_task is None or self._release_task.done():
-                self._release_task = self._loop.create_task(self._release_held())
+            self._queue_behind_stall(_Held(self.model.stall_end(now), direction, data, send))
+        elif self._held:
+            self._queue_behind_stall(_Held(now, direction, data, send))  # never overtake held datagrams
         else:
             stats.forwarded += 1
             send(data)
+
+    def _queue_behind_stall(self, held: _Held) -> None:
+        self._held.append(held)
+        if self._release_task is None or self._release_task.done():
+            self._release_task = self._loop.create_task(self._release_held())
 
     async def _release_held(self) -> None:
         while self._held:
