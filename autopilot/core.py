@@ -113,6 +113,7 @@ class AutopilotCore:
         self.distance_to_wp = math.nan
         self.target_bearing = math.nan
         self.a_cmd = 0.0
+        self.aim_behind = False
         self.rudder_cmd: float | None = None
         self.throttle_cmd: float | None = None
         self.speed_setpoint = math.nan
@@ -336,7 +337,8 @@ class AutopilotCore:
         self.crosstrack = aim.crosstrack
         self.distance_to_wp = math.hypot(wp1_n - self.north, wp1_e - self.east)
         self.target_bearing = math.atan2(wp1_e - self.east, wp1_n - self.north)
-        self.a_cmd = lateral_acceleration(self.north, self.east, self.v_north, self.v_east, aim.north, aim.east)
+        self.a_cmd, self.aim_behind = lateral_acceleration(self.north, self.east, self.v_north, self.v_east,
+                                                           aim.north, aim.east, self.aim_behind)
         water = self.sensors.water_speed_mps
         rudder = rudder_command(self.a_cmd, self.yaw_rate, self.ground_speed,
                                 water if water == water else self.ground_speed,

@@ -8,6 +8,8 @@ from dataclasses import dataclass
 # give, so the rudder saturates and the boat turns as tightly as it can (the firmware's +-99).
 AIM_BEHIND_ACCEL = 99.0
 MIN_GUIDANCE_SPEED = 0.1  # m/s; below this there is no velocity direction to steer with
+BEHIND_EXIT_ETA = math.radians(80.0)
+COS_BEHIND_EXIT = math.cos(BEHIND_EXIT_ETA)
 
 
 @dataclass(slots=True)
@@ -49,17 +51,24 @@ def aim_point(
     return AimPoint(wp1_n - back * t_n, wp1_e - back * t_e, crosstrack, distance_to_go, l2)
 
 
-def lateral_acceleration(p_n: float, p_e: float, v_n: float, v_e: float, aim_n: float, aim_e: float) -> float:
-    """a_cmd = 2 |V|^2 sin(eta) / L, with L the distance to the aim point; + = turn to starboard."""
+def lateral_acceleration(p_n: float, p_e: float, v_n: float, v_e: float, aim_n: float, aim_e: float,
+                         was_behind: bool = False) -> tuple[float, bool]:
+    """a_cmd = 2 |V|^2 sin(eta) / L, with L the distance to the aim point; + = turn to starboard.
+
+    Returns (a_cmd, behind). With the aim point behind the boat (|eta| > 90 deg) it demands the tightest
+    turn. Once behind, the boat counts as behind until |eta| < BEHIND_EXIT_ETA: without that hysteresis
+    a course hovering near 90 deg makes the order flip between full and moderate rudder every few steps.
+    """
     speed = math.hypot(v_n, v_e)
     if speed < MIN_GUIDANCE_SPEED:
-        return 0.0
+        return 0.0, False
     l_n, l_e = aim_n - p_n, aim_e - p_e
     distance = math.hypot(l_n, l_e)
     if distance < 1e-3:
-        return 0.0
+        return 0.0, False
     cross = v_n * l_e - v_e * l_n
-    if v_n * l_n + v_e * l_e < 0.0:  # aim point behind: turn the shorter way, as hard as possible
-        return AIM_BEHIND_ACCEL if cross >= 0.0 else -AIM_BEHIND_ACCEL
+    cos_eta = (v_n * l_n + v_e * l_e) / (speed * distance)
+    if cos_eta < 0.0 or (was_behind and cos_eta < COS_BEHIND_EXIT):
+        return (AIM_BEHIND_ACCEL if cross >= 0.0 else -AIM_BEHIND_ACCEL), True
     sin_eta = cross / (speed * distance)
-    return 2.0 * speed * speed * sin_eta / distance
+    return 2.0 * speed * speed * sin_eta / distance, False

@@ -2,7 +2,8 @@
 
 Each trigger has a stable name (used in events and `VehicleSnapshot.fault_reasons`):
   "<subsystem> lost"  a core subsystem (gps, imu, dst800, rudder, prop) that was enabled and active
-                      no longer is (one never seen since boot raises nothing, as in the firmware)
+                      no longer is (one never seen since boot raises nothing, as in the firmware);
+                      for the GPS only silence counts: a GPS that talks without a fix is "gps bad"
   "gps bad"           GPS heard but no accepted fix for GPS_BAD_TIMEOUT
   "emergency stop"    e-stop from the ground station or an RC/rudder node error bit
   "gcs silent"        no ground-station heartbeat for GCS_TIMEOUT
@@ -56,7 +57,8 @@ class FaultMonitor:
         missing = self.core_missing(sensors, t, limits.sensor_timeout)
         if len(self.ever_active) < len(CORE_SUBSYSTEMS):
             self.ever_active.update(name for name in CORE_SUBSYSTEMS if name not in missing)
-        active = [_LOST[name] for name in missing if name in self.ever_active]
+        active = [_LOST[name] for name in missing if name in self.ever_active
+                  and (name != "gps" or not sensors.enabled("gps", t, limits.sensor_timeout))]
         if sensors.enabled("gps", t, limits.sensor_timeout) and t - last_fix_t > limits.gps_bad_timeout:
             active.append("gps bad")
         if estop or sensors.estop_seen(t, limits.node_timeout):

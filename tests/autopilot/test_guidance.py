@@ -45,15 +45,25 @@ def test_aim_point_never_past_next_waypoint():
 
 def test_lateral_acceleration_hand_value():
     # V = 2 m/s north, aim 20 m north 20 m east: sin(eta) = 1/sqrt2, L = 20 sqrt2 -> a = 2*4/(40) = 0.2
-    assert lateral_acceleration(0.0, 0.0, 2.0, 0.0, 20.0, 20.0) == pytest.approx(0.2)
-    assert lateral_acceleration(0.0, 0.0, 2.0, 0.0, 20.0, -20.0) == pytest.approx(-0.2)
-    assert lateral_acceleration(0.0, 0.0, 2.0, 0.0, 30.0, 0.0) == 0.0
+    a, behind = lateral_acceleration(0.0, 0.0, 2.0, 0.0, 20.0, 20.0)
+    assert a == pytest.approx(0.2) and not behind
+    assert lateral_acceleration(0.0, 0.0, 2.0, 0.0, 20.0, -20.0)[0] == pytest.approx(-0.2)
+    assert lateral_acceleration(0.0, 0.0, 2.0, 0.0, 30.0, 0.0) == (0.0, False)
 
 
 def test_lateral_acceleration_aim_behind_turns_hard_the_short_way():
-    assert lateral_acceleration(0.0, 0.0, 2.0, 0.0, -10.0, 5.0) == AIM_BEHIND_ACCEL
-    assert lateral_acceleration(0.0, 0.0, 2.0, 0.0, -10.0, -5.0) == -AIM_BEHIND_ACCEL
-    assert lateral_acceleration(0.0, 0.0, 0.05, 0.0, -10.0, 5.0) == 0.0  # not moving
+    assert lateral_acceleration(0.0, 0.0, 2.0, 0.0, -10.0, 5.0) == (AIM_BEHIND_ACCEL, True)
+    assert lateral_acceleration(0.0, 0.0, 2.0, 0.0, -10.0, -5.0) == (-AIM_BEHIND_ACCEL, True)
+    assert lateral_acceleration(0.0, 0.0, 0.05, 0.0, -10.0, 5.0) == (0.0, False)  # not moving
+
+
+def test_aim_behind_has_hysteresis_until_eta_below_80_deg():
+    ahead_85 = (math.cos(math.radians(85.0)) * 20.0, math.sin(math.radians(85.0)) * 20.0)  # eta = 85 deg
+    assert lateral_acceleration(0.0, 0.0, 2.0, 0.0, *ahead_85, was_behind=True) == (AIM_BEHIND_ACCEL, True)
+    a, behind = lateral_acceleration(0.0, 0.0, 2.0, 0.0, *ahead_85, was_behind=False)
+    assert not behind and a == pytest.approx(2 * 4 * math.sin(math.radians(85.0)) / 20.0)
+    ahead_75 = (math.cos(math.radians(75.0)) * 20.0, math.sin(math.radians(75.0)) * 20.0)
+    assert lateral_acceleration(0.0, 0.0, 2.0, 0.0, *ahead_75, was_behind=True)[1] is False
 
 
 def test_rudder_mapping_eq_4_21():
