@@ -42,6 +42,7 @@ class MavlinkServices:
         self.manual = ManualControlService(self.ctx)
         self.announcements = AnnouncementService(self.ctx)
         self.ignored = 0   # received messages no service handles (or malformed ones)
+        self._home: tuple[float, float] | None = None
         self._handlers: dict[str, Callable[[float, Any, Hashable], list[Outgoing]]] = {
             "HEARTBEAT": self.identity.handle_heartbeat,
             "COMMAND_LONG": self.commands.handle_long,
@@ -89,6 +90,10 @@ class MavlinkServices:
             out += self.identity.tick(t, snap)
         if mission_current_now:
             out.append(Outgoing(self.telemetry.mission_current(snap)))
+        if snap.home != self._home:
+            # HOME_POSITION at once when home moves, not only on its slow stream (anchors A3)
+            self._home = snap.home
+            out += [Outgoing(msg) for msg in self.telemetry.build("HOME_POSITION", snap)]
         out += self.telemetry.tick(t, snap)
         out += self.missions.tick(t)
         out += self.parameters.tick(t)

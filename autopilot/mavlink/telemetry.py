@@ -1,12 +1,16 @@
 """Telemetry streams: messages built from the core's `VehicleSnapshot` alone, scheduled per stream set.
 
-Stream sets (Hz per message; `bench_streams.py` prints the measured byte rate of each):
+Stream sets (Hz per message). Byte rates measured by `python -m autopilot.mavlink.bench_streams`
+(MAVLink 2, unsigned / signed, navigating in Auto, including HEARTBEAT and the 30 s STATUSTEXT):
 - "radio": sized for a 57600-baud SiK radio (5760 B/s raw, about 3-4 kB/s usable after ECC and
-  duty cycle, anchors A3). The budget is 1.5 kB/s for streams, leaving the rest for parameter and
-  mission transfers, STATUSTEXT and the uplink (QGC's joystick alone is about 0.8 kB/s).
-- "satellite": for a 1200 bit/s modem (150 B/s, thesis future work 5): position, status and
-  navigation progress only, slow, within 100 B/s including HEARTBEAT so commands still fit.
-- "full": everything at the rates QGC's ArduPilot plugin asks for (loopback / SITL).
+  duty cycle, anchors A3). Budget 1.5 kB/s for streams, leaving the rest for parameter (50/s,
+  1.85 kB/s while a list downloads) and mission transfers, STATUSTEXT and the uplink (QGC's joystick
+  alone is about 0.8 kB/s). Measured 823 B/s (1171 B/s signed).
+- "satellite": for a 1200 bit/s modem (150 B/s, thesis future work 5): HEARTBEAT, position every
+  5 s, status and navigation progress every 10 s, batteries every 20 s, parameters at 1/s.
+  Measured 43.5 B/s (64.7 B/s signed), leaving room for commands, mission items and STATUSTEXT.
+- "full": everything at the rates QGC's ArduPilot plugin asks for (loopback / SITL). Measured
+  1386 B/s (1959 B/s signed).
 The SeaSlug dialect messages keep the firmware's ground-station rates (firmware_facts §4.1) in "radio".
 SET_MESSAGE_INTERVAL and REQUEST_DATA_STREAM change the rates at run time; REQUEST_MESSAGE sends one.
 """
@@ -32,6 +36,10 @@ SENSOR_BITS = {
     "prop": ("MAV_SYS_STATUS_SENSOR_PROPULSION",),
     "power": ("MAV_SYS_STATUS_SENSOR_BATTERY",),
     "rc": ("MAV_SYS_STATUS_SENSOR_RC_RECEIVER",),
+    # The DST800 water speed is what VFR_HUD reports as airspeed, so it stands where an airspeed
+    # sensor would; the WSO100 measures air pressure.
+    "dst800": ("MAV_SYS_STATUS_SENSOR_DIFFERENTIAL_PRESSURE",),
+    "wso100": ("MAV_SYS_STATUS_SENSOR_ABSOLUTE_PRESSURE",),
 }
 CONTROL_BITS = ("MAV_SYS_STATUS_SENSOR_YAW_POSITION", "MAV_SYS_STATUS_SENSOR_XY_POSITION_CONTROL")
 
@@ -233,12 +241,16 @@ class TelemetryService:
             round(min(abs(_finite(snap.throttle_command)), 1.0) * 100), 0.0, 0.0)]
 
     def _nav_controller_output(self, snap: VehicleSnapshot) -> list[Any]:
-        bearing = round(math.degrees(_wrap_pi(snap.target_bearing_rad)))
+        target_bearing = round(math.degrees(_wrap_pi(snap.target_bearing_rad)))
+        aim_north, aim_east = snap.aim_point_ne
+        # nav_bearing: where the L2+ aim point is, i.e. the course guidance is steering for
+        nav_bearing = math.atan2(aim_east - snap.east_m, aim_north - snap.north_m)
+        nav_bearing_deg = round(math.degrees(nav_bearing)) if math.isfinite(nav_bearing) else target_bearing
         distance = snap.distance_to_waypoint_m
         wp_dist = min(round(distance), UINT16_UNKNOWN) if math.isfinite(distance) and distance >= 0 else 0
         speed_error = snap.speed_setpoint_mps - snap.water_speed_mps
         return [self.ctx.mav.nav_controller_output_encode(
-            0.0, 0.0, bearing, bearing, wp_dist, 0.0, _finite(speed_error), _finite(snap.crosstrack_m))]
+            0.0, 0.0, nav_bearing_deg, target_bearing, wp_dist, 0.0, _finite(speed_error), _finite(snap.crosstrack_m))]
 
     def _mission_current(self, snap: VehicleSnapshot) -> list[Any]:
         return [self.mission_current(snap)]

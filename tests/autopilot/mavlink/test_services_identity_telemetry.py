@@ -269,3 +269,34 @@ def test_long_statustext_is_chunked():
     chunks = h.gcs.received("STATUSTEXT")
     assert len(chunks) == 3 and len({c.id for c in chunks}) == 1 and chunks[0].id != 0
     assert "".join(c.text for c in chunks) == text
+
+
+def test_home_change_is_sent_at_once():
+    core, h = make()
+    h.run(0.5)
+    h.gcs.take()
+    core.update(home=(36.97, -122.01))
+    h.tick()
+    home = h.gcs.received("HOME_POSITION")
+    assert [(m.latitude, m.longitude) for m in home] == [(369700000, -1220100000)]
+
+
+def test_nav_controller_output_reports_guidance():
+    core, h = make()
+    core.update(mode=Mode.AUTO, north_m=0.0, east_m=0.0, aim_point_ne=(10.0, 10.0), target_bearing_rad=math.radians(30),
+                crosstrack_m=-2.5, distance_to_waypoint_m=140.6)
+    h.run(1.0)
+    nav = h.gcs.received("NAV_CONTROLLER_OUTPUT")[-1]
+    assert (nav.nav_bearing, nav.target_bearing, nav.wp_dist) == (45, 30, 141)
+    assert nav.xtrack_error == pytest.approx(-2.5)
+
+
+def test_water_speed_sensor_health_is_the_airspeed_bit():
+    core, h = make()
+    health = dict(core.state.health)
+    health["dst800"] = SubsystemHealth(False, False)
+    core.update(health=health)
+    h.run(1.0)
+    status = h.gcs.received("SYS_STATUS")[-1]
+    bit = mavlink.MAV_SYS_STATUS_SENSOR_DIFFERENTIAL_PRESSURE
+    assert status.onboard_control_sensors_present & bit and not status.onboard_control_sensors_enabled & bit
