@@ -23,6 +23,7 @@ class FakeMissionStore:
         self.capacity = capacity
         self._items: tuple[MissionItem, ...] = ()
         self.replacements = 0
+        self.locked_reason = ""   # like the real store's guard: non-empty refuses every change
 
     def items(self) -> tuple[MissionItem, ...]:
         return self._items
@@ -47,6 +48,8 @@ class FakeMissionStore:
         return None
 
     def replace(self, items: Sequence[MissionItem]) -> MissionChange:
+        if self.locked_reason:
+            return MissionChange(MissionResult.DENIED, self.locked_reason)
         if len(items) > self.capacity:
             return MissionChange(MissionResult.NO_SPACE, f"{len(items)} items, room for {self.capacity}")
         for i, item in enumerate(items):
@@ -60,8 +63,7 @@ class FakeMissionStore:
         return MissionChange(MissionResult.ACCEPTED)
 
     def clear(self) -> MissionChange:
-        self._items = ()
-        return MissionChange(MissionResult.ACCEPTED)
+        return self.replace(())
 
 
 def default_snapshot() -> VehicleSnapshot:

@@ -240,3 +240,21 @@ def test_malformed_bytes_reach_the_services_as_bad_data_and_are_ignored():
     assert parsed and {msg.get_type() for msg in parsed} == {"BAD_DATA"}
     assert [h.services.handle(0.0, msg, "qgc") for msg in parsed] == [[] for _ in parsed]
     assert core.calls == [] and h.services.ignored == len(parsed)
+
+
+def test_set_mode_message_refusal():
+    core, h = make()
+    h.send(h.gcs.mav.set_mode_encode(1, CUSTOM, 15))     # Rover Guided: no SeaSlug counterpart
+    ack = h.gcs.received("COMMAND_ACK")[0]
+    assert (ack.command, ack.result) == (11, mavlink.MAV_RESULT_DENIED) and core.called("request_mode") == []
+
+
+def test_preflight_storage_of_the_mission_is_unsupported():
+    core, h = make()
+    assert long(h, mavlink.MAV_CMD_PREFLIGHT_STORAGE, 1, 1).result == mavlink.MAV_RESULT_UNSUPPORTED
+    assert h.services.take_save_request() is False
+
+
+def test_request_message_with_nan_id_is_denied():
+    core, h = make()
+    assert long(h, mavlink.MAV_CMD_REQUEST_MESSAGE, math.nan).result == mavlink.MAV_RESULT_DENIED

@@ -300,3 +300,9 @@ def test_water_speed_sensor_health_is_the_airspeed_bit():
     status = h.gcs.received("SYS_STATUS")[-1]
     bit = mavlink.MAV_SYS_STATUS_SENSOR_DIFFERENTIAL_PRESSURE
     assert status.onboard_control_sensors_present & bit and not status.onboard_control_sensors_enabled & bit
+
+
+def test_request_data_stream_for_an_unknown_stream_is_refused():
+    core, h = make()
+    h.send(h.gcs.mav.request_data_stream_encode(1, 1, 7, 5, 1))
+    assert h.gcs.texts() == ["Data stream 7 does not exist"]

@@ -240,3 +240,23 @@ def test_guided_goto_refusals():
     assert [a.type for a in h.gcs.received("MISSION_ACK")] == [mavlink.MAV_MISSION_UNSUPPORTED_FRAME,
                                                                mavlink.MAV_MISSION_ERROR]
     assert h.gcs.texts()[-1] == "Go-to refused: no position fix"
+
+
+def test_clear_and_upload_refused_while_the_store_is_locked():
+    core, h = make()
+    core.load_waypoints(2)
+    before = core.mission.items()
+    core.mission.locked_reason = "the mission cannot change while in Auto"
+    h.send(h.gcs.mav.mission_clear_all_encode(1, 1, 0))
+    assert h.gcs.received("MISSION_ACK")[-1].type == mavlink.MAV_MISSION_DENIED
+    assert h.gcs.texts()[-1] == "Mission not cleared: the mission cannot change while in Auto"
+    result, _ = upload(h, plan(h.gcs, 2))
+    assert result == mavlink.MAV_MISSION_DENIED and core.mission.items() == before
+
+
+def test_mission_set_current_message_refusal():
+    core, h = make()
+    core.load_waypoints(2)
+    h.send(h.gcs.mav.mission_set_current_encode(1, 1, 5))
+    assert h.gcs.received("MISSION_CURRENT") == []
+    assert h.gcs.texts() == ["Mission current refused: no mission item 4"]
