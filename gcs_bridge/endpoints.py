@@ -33,6 +33,7 @@ class EndpointStats:
     frames_out: int = 0
     dropped_out: int = 0        # frames dropped because the link could not take them (stalled radio, no peer)
     send_errors: int = 0        # OS errors on send (e.g. ICMP port unreachable: GCS not listening yet)
+    reconnects: int = 0         # serial device reopened after it went away (USB radio unplugged)
 
 
 class Endpoint(abc.ABC):
@@ -193,9 +194,7 @@ class _SerialProtocol(asyncio.Protocol):
         self.endpoint._flush()
 
     def connection_lost(self, exc) -> None:
-        if exc is not None:
-            log.warning("serial %s lost: %s", self.endpoint.device, exc)
-        self.endpoint._transport = None
+        self.endpoint._lost(exc)
 
 
 class SerialEndpoint(Endpoint):
@@ -204,25 +203,48 @@ class SerialEndpoint(Endpoint):
     The writer never blocks: frames go to the transport while it accepts them; once its buffer is
     above `write_buffer_high` bytes (the radio or pty stopped draining) frames wait in a queue of
     `queue_frames`, and when that is full the oldest is dropped and counted (fresh telemetry beats
-    stale telemetry).
+    stale telemetry). If the device goes away it is reopened every `reopen_interval_s` until it is
+    back; meanwhile frames are dropped and counted.
     """
 
     scheme = "serial"
 
     def __init__(self, url: str, device: str, baud: int, *, queue_frames: int = 100,
-                 write_buffer_high: int = 2048) -> None:
+                 write_buffer_high: int = 2048, reopen_interval_s: float = 1.0) -> None:
         super().__init__(url)
         self.device, self.baud = device, baud
         self.write_buffer_high = write_buffer_high
+        self.reopen_interval_s = reopen_interval_s
         self._queue: collections.deque[bytes] = collections.deque()
         self._queue_frames = queue_frames
         self._paused = False
+        self._closing = False
+        self._reopening: asyncio.Task | None = None
 
     async def _open(self) -> None:
         loop = asyncio.get_running_loop()
         self._transport, _ = await serial_asyncio.create_serial_connection(
             loop, lambda: _SerialProtocol(self), self.device, baudrate=self.baud)
         self._transport.set_write_buffer_limits(high=self.write_buffer_high)
+        self._paused = False
+
+    def _lost(self, exc) -> None:
+        self._transport = None
+        if self._closing:
+            return
+        log.warning("serial %s lost (%s); reopening every %.1f s", self.device, exc, self.reopen_interval_s)
+        self._reopening = asyncio.get_running_loop().create_task(self._reopen())
+
+    async def _reopen(self) -> None:
+        while not self._closing:
+            await asyncio.sleep(self.reopen_interval_s)
+            try:
+                await self._open()
+            except OSError:
+                continue  # still unplugged
+            self.stats.reconnects += 1
+            log.warning("serial %s is back", self.device)
+            return
 
     @property
     def queued_frames(self) -> int:
@@ -249,6 +271,9 @@ class SerialEndpoint(Endpoint):
         return [self.device]
 
     async def close(self) -> None:
+        self._closing = True
+        if self._reopening is not None:
+            self._reopening.cancel()
         if self._transport is not None:
             self._transport.abort()  # do not wait for a stalled radio to drain
             self._transport = None

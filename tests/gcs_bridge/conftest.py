@@ -41,3 +41,13 @@ def pymavlink_peers():
     yield connect
     for conn in opened:
         conn.close()
+
+
+async def until(predicate, timeout=5.0):
+    """Wait, letting the loop run, until `predicate()` holds; AssertionError after `timeout`."""
+    loop = asyncio.get_running_loop()
+    deadline = loop.time() + timeout
+    while not predicate():
+        if loop.time() > deadline:
+            raise AssertionError("condition not reached in time")
+        await asyncio.sleep(0.01)

@@ -6,7 +6,7 @@ import pytest
 
 from gcs_bridge.link import MavlinkLink
 
-from conftest import MAV, gcs_heartbeat, recv_type
+from conftest import MAV, gcs_heartbeat, recv_type, until
 
 
 async def next_of_type(link, msg_type, timeout=3.0):
@@ -102,8 +102,7 @@ async def test_consumer_queue_drops_oldest_and_counts(pymavlink_peers):
         for depth in range(6):
             gcs.mav.dst800_send(0.0, 0.0, float(depth))
         stats = link.stats["udpin:127.0.0.1:0"]
-        while stats.messages_in < 6:
-            await asyncio.sleep(0.005)
+        await until(lambda: stats.messages_in == 6)
         depths = [(await link.recv()).message.depth for _ in range(3)]
         assert depths == [3.0, 4.0, 5.0]
         assert stats.dropped_in == 3

@@ -4,9 +4,10 @@ import os
 
 import pytest
 
+from gcs_bridge.endpoints import SerialEndpoint
 from gcs_bridge.link import MavlinkLink
 
-from conftest import MAV
+from conftest import MAV, until
 
 RADIO = MAV.MAVLink(None, srcSystem=51, srcComponent=68)  # SiK radios speak as '3'/'D'
 GCS = MAV.MAVLink(None, srcSystem=255, srcComponent=190)
@@ -97,3 +98,29 @@ async def test_bytes_queued_before_open_are_discarded(pty_pair):
     async with MavlinkLink([f"serial:{path}:57600"]) as link:
         os.write(master, MAV.MAVLink_heartbeat_message(6, 8, 0, 0, 4, 3).pack(GCS))
         assert (await next_message(link)).get_type() == "HEARTBEAT"
+
+
+async def test_unplugged_radio_is_reopened_when_it_comes_back(tmp_path):
+    radio = tmp_path / "radio"  # a stable name, like /dev/serial/by-id/... for a USB radio
+    first_master, first_slave = os.openpty()
+    radio.symlink_to(os.ttyname(first_slave))
+    url = f"serial:{radio}:57600"
+    link = MavlinkLink([SerialEndpoint(url, str(radio), 57600, reopen_interval_s=0.05)])
+    second_master = second_slave = None
+    async with link:
+        endpoint = link.endpoints[0]
+        os.close(first_slave)
+        os.close(first_master)  # unplugged: reads fail, the transport is lost
+        await until(lambda: not endpoint.is_open)
+        link.send(MAV.MAVLink_dst800_message(0.0, 0.0, 1.0))
+        assert endpoint.stats.dropped_out == 1
+
+        second_master, second_slave = os.openpty()
+        radio.unlink()
+        radio.symlink_to(os.ttyname(second_slave))
+        await until(lambda: endpoint.is_open)
+        assert endpoint.stats.reconnects == 1
+        os.write(second_master, MAV.MAVLink_heartbeat_message(6, 8, 0, 0, 4, 3).pack(GCS))
+        assert (await next_message(link)).get_type() == "HEARTBEAT"
+    os.close(second_master)
+    os.close(second_slave)
