@@ -1,0 +1,96 @@
+"""The evaluate, replay and sweep subcommands end to end through the `seaslug` dispatcher."""
+import json
+import math
+
+import pandas as pd
+import pytest
+
+from seaslug.cli import main
+from survey.formats import save_mission
+from survey.model import mission_from_positions
+from survey.thesis_missions import thesis_start_pose
+
+JSON_KEYS = {"mission", "crosstrack.mean", "crosstrack.std", "crosstrack.p95", "crosstrack.max",
+             "crosstrack.within_2m", "acquired_s", "duration_s", "distance_m", "energy_wh", "waypoints_reached",
+             "waypoints_total", "speedup"}
+
+
+@pytest.mark.parametrize("mission, waypoints", [("algal_bloom", 20), ("front_detection", 11)])
+def test_long_survey_missions_run_over_a_short_horizon(tmp_path, mission, waypoints):
+    out = tmp_path / "out.json"
+    assert main(["evaluate", "--mission", mission, "--horizon", "40", "--no-progress", "--json", str(out)]) == 0
+    summary = json.loads(out.read_text())
+    assert JSON_KEYS <= summary.keys()
+    assert summary["mission"] == mission and summary["waypoints_total"] == waypoints
+    assert summary["duration_s"] == pytest.approx(40.0, abs=0.02)
+    assert summary["distance_m"] > 20.0 and summary["speedup"] > 0
+
+
+def test_a_waypoint_file_with_current_seed_and_parameter(tmp_path, capsys):
+    start = thesis_start_pose("trapezoid")
+    plan = tmp_path / "line.waypoints"
+    save_mission(mission_from_positions([(start.lat, start.lon), (start.lat, start.lon + 0.003),
+                                         (start.lat + 0.001, start.lon + 0.003)]), plan)
+    out = tmp_path / "line.json"
+    plots = tmp_path / "plots"
+    code = main(["evaluate", "--mission", str(plan), "--current", "0.1,-0.05", "--seed", "3", "--param",
+                 "L2_TSTAR=10", "--horizon", "60", "--no-progress", "--json", str(out), "--plots", str(plots)])
+    assert code == 0
+    summary = json.loads(out.read_text())
+    assert summary["mission"] == "line" and summary["waypoints_total"] == 3
+    assert summary["waypoints_reached"] >= 1   # the boat starts on waypoint 0
+    assert sorted(p.name for p in plots.iterdir()) == ["line_crosstrack_hist.png", "line_crosstrack_legs.png",
+                                                       "line_track.png"]
+    assert "waypoints reached" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--mission", "nowhere.plan"], "neither a thesis mission"),
+    (["--param", "L2_TSTAR=1000"], "L2_TSTAR=1000.0 refused"),
+    (["--param", "NO_SUCH_PARAM=1"], "NO_SUCH_PARAM"),
+])
+def test_impossible_conditions_are_refused_with_a_reason(capsys, argv, message):
+    assert main(["evaluate", "--no-progress", "--horizon", "1", *argv]) == 1
+    assert message in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv", [["--current", "0.1"], ["--current", "nan,0"], ["--param", "L2_TSTAR"],
+                                  ["--sea-state", "hurricane"], ["--horizon", "-5"]])
+def test_malformed_arguments_are_refused_by_the_parser(capsys, argv):
+    with pytest.raises(SystemExit) as exited:
+        main(["evaluate", *argv])
+    assert exited.value.code == 2
+    assert "error" in capsys.readouterr().err
+
+
+def test_replay_cli_reports_an_exact_reproduction_and_draws_the_plot(tmp_path, capsys):
+    logs = tmp_path / "logs"
+    assert main(["evaluate", "--mission", "trapezoid", "--horizon", "20", "--no-progress", "--log", str(logs)]) == 0
+    (log,) = logs.iterdir()
+    plot = tmp_path / "replay.png"
+    assert main(["replay", str(log), "--plot", str(plot)]) == 0
+    out = capsys.readouterr().out
+    assert "identical on 100.0 % of ticks" in out and "max 0.000 deg" in out
+    assert plot.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_sweep_runs_a_grid_on_a_local_dask_cluster_and_writes_parquet(tmp_path):
+    out = tmp_path / "sweep.parquet"
+    code = main(["sweep", "--mission", "bowtie", "--grid", "L2_TSTAR=8,12", "--grid", "sea_state=calm",
+                 "--horizon", "20", "--workers", "1", "--out", str(out)])
+    assert code == 0
+    table = pd.read_parquet(out)
+    assert list(table["L2_TSTAR"]) == [8.0, 12.0]
+    assert list(table["sea_state"]) == ["calm", "calm"] and (table["error"] == "").all()
+    assert (table["duration_s"].round(2) == 20.0).all()
+    assert out.with_suffix(".png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_a_failing_sweep_run_becomes_a_row_with_its_error(tmp_path):
+    out = tmp_path / "sweep.csv"
+    code = main(["sweep", "--mission", "bowtie", "--grid", "L2_TSTAR=8,999", "--horizon", "5", "--workers", "1",
+                 "--out", str(out)])
+    assert code == 1
+    table = pd.read_csv(out, keep_default_na=False)
+    assert table.loc[0, "error"] == "" and "L2_TSTAR=999.0 refused" in table.loc[1, "error"]
+    assert math.isclose(float(table.loc[0, "duration_s"]), 5.0, abs_tol=0.02)
