@@ -1,0 +1,203 @@
+"""Closed loop with the plant in lockstep: line acquisition, the 180 deg turn, the thesis missions,
+fault triggers, RC override and refused Auto (thesis ch. 4-5, issue 4 "done when")."""
+import math
+
+import pytest
+
+from autopilot.api import EventKind, MissionFrame, Mode
+from autopilot.core import AutopilotCore
+from autopilot.estimation.local_frame import LocalFrame
+from evaluation.lockstep import Lockstep
+from sim.config import EMULATED_NODES, PlantConfig
+from sim.plant import Plant
+from survey.thesis_missions import thesis_mission, thesis_start_pose
+
+FAULT_PROP_STOPPED = 0.0
+
+
+def make(heading_deg=0.0, **config):
+    config.setdefault("rudder_calibrated", True)
+    config.setdefault("gps_startup_s", 2.0)
+    plant_config = PlantConfig(start_heading_rad=math.radians(heading_deg), **config)
+    plant = Plant(plant_config, seed=3)
+    lockstep = Lockstep(plant, AutopilotCore())
+    lockstep.run_until(5.0)  # GPS start-up and five good fixes
+    frame = LocalFrame(plant_config.start_lat_deg, plant_config.start_lon_deg)  # the plant's start point
+    return lockstep, plant, frame
+
+
+def crosstrack_of(plant, wp0, wp1):
+    """Signed distance of the true centre from the line wp0 -> wp1 (north/east m), + to the right."""
+    (n0, e0), (n1, e1) = wp0, wp1
+    length = math.hypot(n1 - n0, e1 - e0)
+    tn, te = (n1 - n0) / length, (e1 - e0) / length
+    truth = plant.truth
+    return -(truth.north_m - n0) * te + (truth.east_m - e0) * tn
+
+
+def test_line_acquisition_from_150_m_off_the_path():
+    # Thesis §5.2.1: 150 m west of the line, heading east under full throttle.
+    lockstep, plant, frame = make(heading_deg=90.0)
+    wp0, wp1 = (-300.0, 150.0), (900.0, 150.0)
+    assert lockstep.upload_waypoints([frame.to_global(*wp0), frame.to_global(*wp1)]).result.name == "ACCEPTED"
+    assert lockstep.start_mission(1).accepted
+    track = []
+    lockstep.run_for(240.0, lambda ls, t: track.append((t, crosstrack_of(plant, wp0, wp1))))
+    first_within_2m = next(t for t, e in track if abs(e) < 2.0)
+    overshoot = max(e for t, e in track if t >= first_within_2m)  # boat came from the left (-)
+    settled = [abs(e) for t, e in track if t > first_within_2m + 60.0]
+    assert first_within_2m < 150.0
+    assert overshoot < 5.0
+    assert max(settled) < 0.5
+    assert lockstep.core.snapshot().mode is Mode.AUTO
+
+
+def test_180_degree_turn_reacquires_without_sustained_oscillation():
+    # Fig. 4.14: on a two-waypoint line but heading the other way; the rudder saturates, then settles.
+    lockstep, plant, frame = make(heading_deg=180.0)
+    wp0, wp1 = (-50.0, 0.0), (800.0, 0.0)
+    lockstep.upload_waypoints([frame.to_global(*wp0), frame.to_global(*wp1)])
+    assert lockstep.start_mission(1).accepted
+    track, rudder = [], []
+
+    def record(ls, t):
+        track.append((t, crosstrack_of(plant, wp0, wp1)))
+        rudder.append((t, plant.truth.rudder_angle_rad))
+
+    lockstep.run_for(200.0, record)
+    saturated = [t for t, r in rudder if abs(r) > math.radians(44.0)]
+    assert saturated, "the turn should saturate the rudder"
+    exit_t = saturated[-1]
+    after = [e for t, e in track if t > exit_t]
+    crossings = sum(1 for a, b in zip(after, after[1:]) if a * b < 0.0 and abs(a - b) > 0.02)
+    assert crossings <= 3                      # at most a damped overshoot, no sustained oscillation
+    assert max(abs(e) for e in after[-6000:]) < 0.5   # last 60 s on the line
+    assert max(abs(r) for t, r in rudder[-6000:]) < math.radians(2.0)
+
+
+@pytest.mark.parametrize("name", ["trapezoid", "bowtie"])
+def test_thesis_mission_full_waypoint_sequence(name):
+    mission = thesis_mission(name)
+    start = thesis_start_pose(name)
+    lockstep, plant, _ = make(heading_deg=start.heading_deg, start_lat_deg=start.lat, start_lon_deg=start.lon)
+    points = [(wp.x, wp.y) for wp in mission.positions]
+    assert lockstep.upload_waypoints(points, MissionFrame.GLOBAL).result.name == "ACCEPTED"
+    assert lockstep.start_mission(0).accepted
+    complete = lambda: any(e.kind is EventKind.MISSION_COMPLETE for e in lockstep.events[-4:])  # noqa: E731
+    assert lockstep.run_until_true(complete, timeout=2000.0)
+    assert lockstep.core.snapshot().mode is Mode.HOLD
+    reached = [e.data["seq"] for e in lockstep.events_of(EventKind.WAYPOINT_REACHED)]
+    assert reached == list(range(len(points)))
+    currents = [e.data["seq"] for e in lockstep.events_of(EventKind.MISSION_CURRENT)]
+    assert currents == list(range(len(points)))
+    assert lockstep.events_of(EventKind.MISSION_COMPLETE)[-1].data == {"loop": False}
+    assert not lockstep.events_of(EventKind.FAULT_TRIGGERED)
+
+
+def running_mission():
+    lockstep, plant, frame = make()
+    lockstep.upload_waypoints([frame.to_global(0.0, 0.0), frame.to_global(2000.0, 0.0)])
+    assert lockstep.start_mission(1).accepted
+    lockstep.run_for(10.0)
+    assert plant.truth.throttle > 0.9
+    return lockstep, plant
+
+
+# trigger -> (plant fault or None, expected trigger name, seconds allowed: documented threshold + margin)
+FAULTS = {
+    "gps_outage": ("gps_outage", "gps lost", 1.25 + 0.2),
+    "gps_no_fix": ("gps_no_fix", "gps bad", 10.0 + 0.5),
+    "imu_outage": ("imu_outage", "imu lost", 1.25 + 0.2),
+    "dst800_outage": ("dst800_outage", "dst800 lost", 1.25 + 1.2),   # DST800 sends at 1 Hz
+    "rudder_node_outage": ("rudder_node_outage", "rudder lost", 1.25 + 0.2),
+    "acs300_outage": ("acs300_outage", "prop lost", 1.25 + 0.2),
+    "rudder_stall": ("rudder_stall", "rudder stalled", 0.5 + 0.5 + 0.2),  # node check 0.5 s, STATUS 2 Hz
+    "prop_stall": ("prop_stall", "prop stalled", 5.0 + 0.5),
+}
+
+
+@pytest.mark.parametrize("case", sorted(FAULTS))
+def test_fault_trigger_centres_rudder_and_stops_propeller(case):
+    fault, trigger, allowed = FAULTS[case]
+    lockstep, plant = running_mission()
+    t_fault = lockstep.t
+    plant.inject(fault)
+    if case == "rudder_stall":  # a jammed blade only shows when it is asked to move: turn back
+        assert lockstep.core.set_current_waypoint(lockstep.t, 0).accepted
+    assert lockstep.run_until_true(lambda: lockstep.core.snapshot().mode is Mode.FAULT, timeout=allowed)
+    snap = lockstep.core.snapshot()
+    assert trigger in snap.fault_reasons and not snap.actuators_enabled
+    assert snap.throttle_command == 0.0
+    fired = [e for e in lockstep.events_of(EventKind.FAULT_TRIGGERED) if e.data["trigger"] == trigger]
+    assert fired and fired[0].t - t_fault <= allowed
+    lockstep.run_for(0.05)
+    if case not in ("acs300_outage", "prop_stall"):   # a silent or latched drive takes no orders
+        assert plant.truth.throttle == FAULT_PROP_STOPPED
+    if case not in ("rudder_node_outage", "rudder_stall"):  # a dead or jammed rudder cannot move
+        assert plant.truth.rudder_order_rad == 0.0
+        lockstep.run_for(2.0)                          # 45 deg at 0.45 rad/s takes 1.75 s
+        assert abs(plant.truth.rudder_angle_rad) < 0.03
+    plant.clear(fault)
+    assert lockstep.core.request_mode(lockstep.t, Mode.AUTO).accepted is False
+
+
+def test_ground_station_silence_faults_after_30_s():
+    lockstep, plant = running_mission()
+    lockstep.gcs_heartbeat_period = None
+    last_heartbeat = lockstep.core.gcs_last_t
+    assert lockstep.run_until_true(lambda: lockstep.core.snapshot().mode is Mode.FAULT, timeout=31.0)
+    assert lockstep.t - last_heartbeat == pytest.approx(30.0, abs=0.02)
+    assert lockstep.core.snapshot().fault_reasons == ("gcs silent",)
+    lockstep.run_for(0.05)
+    assert plant.truth.throttle == 0.0 and plant.truth.rudder_order_rad == 0.0
+
+
+def test_emergency_stop_and_recovery_through_manual():
+    lockstep, plant = running_mission()
+    assert lockstep.core.emergency_stop(lockstep.t).accepted
+    lockstep.run_for(0.05)
+    assert plant.truth.throttle == 0.0
+    cleared_later = lockstep.core.request_mode(lockstep.t, Mode.AUTO)
+    assert not cleared_later.accepted and "Manual" in cleared_later.reason
+    assert lockstep.request_mode(Mode.MANUAL).accepted
+    lockstep.run_for(1.0)
+    assert lockstep.request_mode(Mode.AUTO).accepted
+    lockstep.run_for(5.0)
+    assert plant.truth.throttle > 0.9
+
+
+def test_rc_override_takes_over_within_one_control_period():
+    lockstep, plant = running_mission()
+    plant.transmitter.set(on=True, manual=True, rudder=0.0, throttle=0.2)
+    outputs = []
+
+    def watch(ls, t):
+        outputs.append((ls.core.snapshot().rc_override, ls.to_plant))
+        return ls.core.snapshot().rc_override
+
+    lockstep.run_for(1.0, watch)
+    assert outputs[-1][0], "the RC node's STATUS should report manual"
+    assert outputs[-1][1] == []               # the step that saw it sent nothing
+    lockstep.run_for(3.0, lambda ls, t: outputs.append((True, ls.to_plant)))
+    assert all(frames == [] for _, frames in outputs[-300:])
+    assert plant.truth.throttle == pytest.approx(0.2 * 1.0, abs=0.05)  # the RC node drives
+    assert lockstep.events_of(EventKind.RC_OVERRIDE)[-1].data == {"active": True}
+    plant.transmitter.set(manual=False)
+    assert lockstep.run_until_true(lambda: not lockstep.core.snapshot().rc_override, timeout=2.0)
+    assert lockstep.to_plant != []            # our orders are resent at once
+    lockstep.run_for(2.0)
+    assert plant.truth.throttle > 0.9 and lockstep.core.snapshot().mode is Mode.AUTO
+
+
+def test_auto_refused_while_a_core_subsystem_is_missing():
+    lockstep, plant, frame = make(emulate=frozenset(EMULATED_NODES) - {"dst800"})
+    lockstep.upload_waypoints([frame.to_global(0.0, 0.0), frame.to_global(500.0, 0.0)])
+    result = lockstep.start_mission(0)
+    assert not result.accepted and "dst800" in result.reason
+    uncalibrated, _, frame = make(rudder_calibrated=False)
+    uncalibrated.upload_waypoints([frame.to_global(0.0, 0.0), frame.to_global(500.0, 0.0)])
+    result = uncalibrated.start_mission(0)
+    assert not result.accepted and "rudder" in result.reason
+    assert uncalibrated.core.start_rudder_calibration(uncalibrated.t).accepted
+    assert uncalibrated.run_until_true(lambda: uncalibrated.core.snapshot().health["rudder"].active, timeout=30.0)
+    assert uncalibrated.start_mission(0).accepted
