@@ -25,6 +25,7 @@ class LinkStats:
     signature_refused: int = 0   # unsigned, wrongly signed or replayed while signing is on
     unknown_messages: int = 0    # valid frames of message ids outside the dialect (still delivered)
     dropped_in: int = 0          # delivered messages dropped because the consumer fell behind
+    sequence_gaps: int = 0       # messages lost on the way, from gaps in each sender's sequence numbers
     messages_out: int = 0
 
 
@@ -38,6 +39,7 @@ class PeerDecoder:
     def __init__(self, signing=None) -> None:
         self.signing = signing
         self._parsers: dict[Peer, object] = {}
+        self._last_seq: dict[tuple[Peer, int, int], int] = {}
 
     def _new_parser(self):
         parser = mav.MAVLink(None)
@@ -64,6 +66,7 @@ class PeerDecoder:
         for message in decoded:
             if message.get_type() != "BAD_DATA":
                 messages.append(message)
+                self._count_gap(peer, message, stats)
             elif message.reason == SIGNATURE_REFUSED:
                 stats.signature_refused += 1
             else:
@@ -72,3 +75,13 @@ class PeerDecoder:
             stats.bad_data += 1
             self._parsers[peer] = self._new_parser()
         return messages
+
+    def _count_gap(self, peer: Peer, message, stats: LinkStats) -> None:
+        if message.get_type().startswith("UNKNOWN_"):
+            return  # pymavlink does not decode their header
+        key = (peer, message.get_srcSystem(), message.get_srcComponent())
+        seq = message.get_seq()
+        last = self._last_seq.get(key)
+        if last is not None:
+            stats.sequence_gaps += (seq - last - 1) % 256  # a restarted sender looks like one gap
+        self._last_seq[key] = seq

@@ -47,6 +47,15 @@ def signing_key_from_hex(text: str) -> bytes | None:
     return key
 
 
+class _LastFrame:
+    """The file pymavlink's MAVLink.send() writes to: it keeps the frame for the endpoints."""
+
+    frame = b""
+
+    def write(self, buf) -> None:
+        self.frame = bytes(buf)
+
+
 def _allow_unsigned_radio_status(_parser, message_id: int) -> bool:
     # Radios inject RADIO_STATUS themselves and cannot sign it (MAVLink signing guide).
     return message_id == mav.MAVLINK_MSG_ID_RADIO_STATUS
@@ -67,7 +76,9 @@ class MavlinkLink:
         self.radio_status: dict[str, object] = {}  # latest RADIO_STATUS per endpoint URL
         self._by_url = {e.url: e for e in self.endpoints}
         self._queue: asyncio.Queue[Received] = asyncio.Queue(maxsize=receive_queue)
-        self._sender = mav.MAVLink(None, srcSystem=system_id, srcComponent=component_id)
+        self._packed = _LastFrame()
+        # MAVLink.send() (not pack()) advances the sequence number GCSs measure link loss with
+        self._sender = mav.MAVLink(self._packed, srcSystem=system_id, srcComponent=component_id)
         signing = None
         if signing_key is not None:
             if len(signing_key) != 32:
@@ -132,7 +143,8 @@ class MavlinkLink:
         Without `peer`, a message with a known target_system goes only to where that system was
         last heard (the ground station that commanded gets the ACK); anything else goes everywhere.
         """
-        wire = bytes(message.pack(self._sender))
+        self._sender.send(message)
+        wire = self._packed.frame
         if peer is None:
             peer = self.routing.peer_for(getattr(message, "target_system", 0),
                                          getattr(message, "target_component", 0))

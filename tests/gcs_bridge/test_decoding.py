@@ -63,3 +63,16 @@ def test_stream_with_fake_start_markers_recovers_within_one_max_frame(junk):
     # a fake header can swallow at most one maximal frame (280 bytes); 20 frames are 480 bytes
     decoded = decoder.decode(SERIAL, junk + b"".join(frame(float(i)) for i in range(20)), stats, datagram=False)
     assert decoded and decoded[-1].get_type() == "DST800" and decoded[-1].depth == 19.0
+
+
+def test_sequence_gaps_count_lost_messages_per_sender():
+    decoder, stats = PeerDecoder(), LinkStats()
+    sender_a, sender_b = MAV.MAVLink(None, 255, 190), MAV.MAVLink(None, 254, 190)
+    for index in range(300):  # wraps the 8-bit sequence
+        wire_a = MAV.MAVLink_dst800_message(0.0, 0.0, float(index)).pack(sender_a)
+        wire_b = MAV.MAVLink_dst800_message(0.0, 0.0, float(index)).pack(sender_b)
+        sender_a.seq, sender_b.seq = (sender_a.seq + 1) % 256, (sender_b.seq + 1) % 256  # as MAVLink.send does
+        if index % 10 != 3:   # lose every tenth message of A only
+            decoder.decode(PEER_A, bytes(wire_a), stats, datagram=True)
+        decoder.decode(PEER_A, bytes(wire_b), stats, datagram=True)
+    assert stats.sequence_gaps == 30

@@ -53,3 +53,10 @@ async def test_mavsdk_discovers_the_link_and_is_latched_as_gcs():
         latched = link.gcs.latched(link.clock())
         assert (latched.system_id, latched.component_id) == (245, 190)  # MAVSDK's ground-station ids
         assert latched.peer.endpoint == f"udpout:127.0.0.1:{port}"
+
+
+def test_outgoing_sequence_numbers_advance():
+    link = MavlinkLink(["udpin:127.0.0.1:0"])
+    frames = [link.send(MAV.MAVLink_heartbeat_message(11, 3, 1, 4, 4, 3)) for _ in range(258)]
+    assert [frame[4] for frame in frames[:3]] == [0, 1, 2]
+    assert [frame[4] for frame in frames[-3:]] == [255, 0, 1]

@@ -5,7 +5,7 @@ import pytest
 
 from gcs_bridge.lossy_proxy import DOWN, DROP, FORWARD, HOLD, UP, LossModel, LossyUdpProxy
 
-from conftest import recv_type
+from conftest import recv_type, until
 
 
 def expected_forwarded(seed, drop_rate, direction, count):
@@ -75,3 +75,20 @@ def test_refuses_non_loopback_and_bad_rates():
         LossyUdpProxy(14550, host="10.0.0.1")
     with pytest.raises(ValueError, match="0..1"):
         LossModel(1.5)
+
+
+async def test_link_sequence_gaps_equal_what_the_proxy_dropped(pymavlink_peers):
+    from gcs_bridge.link import MavlinkLink
+
+    async with MavlinkLink(["udpin:127.0.0.1:0"]) as link:
+        async with LossyUdpProxy(link.endpoints[0].local_address[1], drop_rate=0.1, seed=5) as proxy:
+            gcs = pymavlink_peers(f"udpout:127.0.0.1:{proxy.port}", source_system=255)
+            for i in range(100):
+                gcs.mav.dst800_send(0.0, 0.0, float(i))
+                await asyncio.sleep(0)
+            gcs.mav.dst800_send(0.0, 0.0, 100.0)  # delivered unless dropped; a final gap is invisible
+            stats = link.stats["udpin:127.0.0.1:0"]
+            await until(lambda: stats.messages_in == proxy.stats[UP].forwarded)
+            last = link.drain()[-1].message
+            invisible_tail = 100 - int(last.depth)
+            assert stats.sequence_gaps == proxy.stats[UP].dropped - invisible_tail
