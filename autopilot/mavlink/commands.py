@@ -176,7 +176,7 @@ class CommandService:
         first = c.p[1]
         if math.isnan(first):
             first = 0.0
-        if first != int(first) or first < 0:
+        if not math.isfinite(first) or first != int(first) or first < 0:
             return _refuse(Refusal.INVALID, f"mission start item {first:g} is not a sequence number")
         offset = self.ctx.profile.mission_seq_offset
         return Reply(self.ctx.core.start_mission(t, max(int(first) - offset, 0)))
@@ -288,10 +288,12 @@ class CommandService:
     def _get_message_interval(self, t: float, c: Command) -> Reply:
         m = self.ctx.mavlink
         msg_id = int(c.p[1]) if math.isfinite(c.p[1]) else -1
+        if not 0 <= msg_id <= 65535:
+            return _refuse(Refusal.INVALID, f"message id {c.p[1]:g} is not a MAVLink message id")
         if msg_id == m.MAVLINK_MSG_ID_HEARTBEAT:
             interval = 1_000_000
         elif msg_id in self.telemetry.ids:
             interval = self.telemetry.interval_us(self.telemetry.ids[msg_id])
         else:
             interval = 0   # "not available"
-        return _ok(self.ctx.mav.message_interval_encode(max(msg_id, 0), interval))
+        return _ok(self.ctx.mav.message_interval_encode(msg_id, interval))

@@ -10,6 +10,7 @@ clock, no sockets, no files: the shell (`autopilot/shell.py`) moves the messages
 """
 from __future__ import annotations
 
+import logging
 from typing import Any, Callable, Hashable
 
 from autopilot.api import VehicleCore
@@ -17,13 +18,15 @@ import mavlink_dialect
 
 from .announcements import AnnouncementService, heartbeat_on_event, mission_current_on_event
 from .commands import CommandService
-from .context import Outgoing, ServiceContext
+from .context import SEVERITY_WARNING, Outgoing, ServiceContext
 from .identity import IdentityService
 from .manual_control import ManualControlService
 from .missions import MissionService
 from .parameters import ParameterService
 from .profiles import profile as identity_profile
 from .telemetry import TelemetryService
+
+log = logging.getLogger("seaslug.autopilot.mavlink")
 
 
 class MavlinkServices:
@@ -41,7 +44,8 @@ class MavlinkServices:
         self.commands = CommandService(self.ctx, self.identity, self.telemetry, self.missions, self.parameters)
         self.manual = ManualControlService(self.ctx)
         self.announcements = AnnouncementService(self.ctx)
-        self.ignored = 0   # received messages no service handles (or malformed ones)
+        self.ignored = 0     # received messages no service handles (BAD_DATA included)
+        self.malformed = 0   # handled messages refused because a field could not be used
         self._home: tuple[float, float] | None = None
         self._handlers: dict[str, Callable[[float, Any, Hashable], list[Outgoing]]] = {
             "HEARTBEAT": self.identity.handle_heartbeat,
@@ -74,7 +78,14 @@ class MavlinkServices:
         if msg.get_type() in self._mission_messages and not self.ctx.addressed_to_us(
                 msg.target_system, msg.target_component):
             return []
-        return handler(t, msg, sender)
+        try:
+            return handler(t, msg, sender)
+        except (ValueError, OverflowError, TypeError) as exc:
+            # A value no check foresaw (e.g. an infinite float where a number is cast): refuse the
+            # message, keep serving, and say why.
+            self.malformed += 1
+            log.warning("%s from %s refused: %s", msg.get_type(), sender, exc)
+            return self.ctx.statustext(f"{msg.get_type()} refused: {exc}", SEVERITY_WARNING, sender)
 
     def tick(self, t: float) -> list[Outgoing]:
         out: list[Outgoing] = []

@@ -1,0 +1,85 @@
+"""Arbitrary field values in the messages a ground station may send never crash the services."""
+from __future__ import annotations
+
+import math
+
+from hypothesis import given, settings, strategies as st
+
+from autopilot.api import Mode
+from autopilot.mavlink import MavlinkServices
+from services_fake_core import FakeCore
+from services_harness import Harness, mavlink
+
+floats = st.floats(allow_nan=True, allow_infinity=True, width=32)
+int32 = st.integers(-2**31, 2**31 - 1)
+COMMANDS = [mavlink.MAV_CMD_DO_SET_MODE, mavlink.MAV_CMD_COMPONENT_ARM_DISARM, mavlink.MAV_CMD_MISSION_START,
+            mavlink.MAV_CMD_DO_SET_MISSION_CURRENT, mavlink.MAV_CMD_DO_CHANGE_SPEED, mavlink.MAV_CMD_DO_SET_HOME,
+            mavlink.MAV_CMD_DO_REPOSITION, mavlink.MAV_CMD_PREFLIGHT_CALIBRATION, mavlink.MAV_CMD_PREFLIGHT_STORAGE,
+            mavlink.MAV_CMD_REQUEST_MESSAGE, mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, mavlink.MAV_CMD_GET_MESSAGE_INTERVAL,
+            mavlink.MAV_CMD_DO_SET_STANDARD_MODE, 12345]
+
+
+@settings(max_examples=100, deadline=None)
+@given(command=st.sampled_from(COMMANDS), params=st.lists(floats, min_size=7, max_size=7))
+def test_command_long_with_any_parameters_is_answered(command, params):
+    core = FakeCore()
+    h = Harness(MavlinkServices(core))
+    h.send(h.gcs.mav.command_long_encode(1, 1, command, 0, *params))
+    acks = h.gcs.received("COMMAND_ACK")
+    assert len(acks) == 1 and acks[0].command == command
+    h.tick()
+
+
+@settings(max_examples=60, deadline=None)
+@given(command=st.sampled_from(COMMANDS), frame=st.integers(0, 21), params=st.lists(floats, min_size=5, max_size=5),
+       x=int32, y=int32)
+def test_command_int_with_any_fields_is_answered(command, frame, params, x, y):
+    core = FakeCore()
+    h = Harness(MavlinkServices(core))
+    h.send(h.gcs.mav.command_int_encode(1, 1, frame, command, 0, 0, *params[:4], x, y, params[4]))
+    assert len(h.gcs.received("COMMAND_ACK")) == 1
+
+
+@settings(max_examples=60, deadline=None)
+@given(frame=st.integers(0, 21), command=st.sampled_from([16, 20, 178, 31000]), current=st.integers(0, 3),
+       params=st.lists(floats, min_size=7, max_size=7), legacy=st.booleans(), x=int32, y=int32)
+def test_mission_items_with_any_fields_get_a_mission_ack(frame, command, current, params, legacy, x, y):
+    core = FakeCore()
+    h = Harness(MavlinkServices(core, profile="generic"))
+    h.send(h.gcs.mav.mission_count_encode(1, 1, 1, 0))
+    if legacy:
+        item = h.gcs.mav.mission_item_encode(1, 1, 0, frame, command, current, 1, *params)
+    else:
+        item = h.gcs.mav.mission_item_int_encode(1, 1, 0, frame, command, current, 1, *params[:4], x, y, params[6])
+    h.send(item)
+    acks = h.gcs.received("MISSION_ACK")
+    assert len(acks) == 1
+    if acks[0].type == mavlink.MAV_MISSION_ACCEPTED and core.mission.items():
+        stored = core.mission.items()[0]
+        assert stored.command == command and (math.isfinite(stored.x) or frame not in (0, 3, 5, 6))
+
+
+@settings(max_examples=60, deadline=None)
+@given(name=st.sampled_from([b"L2_TSTAR", b"GPS_STARTUP_FIX", b"RCMAP_YAW", b"\xff\xfe", b""]), value=floats)
+def test_param_set_with_any_value_echoes_the_value_in_force(name, value):
+    core = FakeCore()
+    h = Harness(MavlinkServices(core))
+    h.send(h.gcs.mav.param_set_encode(1, 1, name, value, mavlink.MAV_PARAM_TYPE_REAL32))
+    echoes = h.gcs.received("PARAM_VALUE")
+    if echoes:
+        assert echoes[0].param_value == h.services.parameters.value(echoes[0].param_id)
+        assert math.isfinite(echoes[0].param_value)
+    else:
+        assert "Unknown parameter" in h.gcs.texts()[0]
+
+
+@settings(max_examples=60, deadline=None)
+@given(axes=st.lists(st.integers(-32768, 32767), min_size=4, max_size=4), buttons=st.integers(0, 65535))
+def test_manual_control_with_any_axes_never_passes_out_of_range_input(axes, buttons):
+    core = FakeCore()
+    h = Harness(MavlinkServices(core))
+    core.update(mode=Mode.MANUAL)
+    h.send(h.gcs.mav.manual_control_encode(1, *axes, buttons))
+    h.run(0.05)
+    for _t, rudder, throttle in core.called("set_manual_input"):
+        assert -1.0 <= rudder <= 1.0 and -1.0 <= throttle <= 1.0
