@@ -127,9 +127,12 @@ class Swell:
 class Environment:
     """Current, wind and swell for one sea state, advanced once per plant step."""
 
+    SLOW_EVERY = 10          # current wander and gusts change over tens of seconds: update at 10 Hz
+
     def __init__(self, state: SeaState, current_north_mps: float, current_east_mps: float,
                  seed: int, dt: float, wander_tau_s: float = 600.0, gust_tau_s: float = 20.0) -> None:
         self.dt = dt
+        self._steps = 0
         self.current_north_mps = current_north_mps
         self.current_east_mps = current_east_mps
         self._seed = seed
@@ -142,9 +145,10 @@ class Environment:
         rng = random.Random(f"environment/{self._seed}/{state.name}")
         self.state = state
         self.swell = Swell(rng, state)
-        self._wander_n = OrnsteinUhlenbeck(rng, state.current_wander_mps, self._wander_tau_s, self.dt)
-        self._wander_e = OrnsteinUhlenbeck(rng, state.current_wander_mps, self._wander_tau_s, self.dt)
-        self._gust = OrnsteinUhlenbeck(rng, state.wind_gust_mps, self._gust_tau_s, self.dt)
+        slow_dt = self.dt * self.SLOW_EVERY
+        self._wander_n = OrnsteinUhlenbeck(rng, state.current_wander_mps, self._wander_tau_s, slow_dt)
+        self._wander_e = OrnsteinUhlenbeck(rng, state.current_wander_mps, self._wander_tau_s, slow_dt)
+        self._gust = OrnsteinUhlenbeck(rng, state.wind_gust_mps, self._gust_tau_s, slow_dt)
         to_rad = state.wind_from_rad + math.pi
         self._wind_to = (math.cos(to_rad), math.sin(to_rad))
 
@@ -157,12 +161,16 @@ class Environment:
     def step(self, t: float, north_m: float, east_m: float, heading_rad: float) -> Disturbance:
         s = self.state
         d = self.disturbance
-        d.current_north_mps = self.current_north_mps + self._wander_n.step()
-        d.current_east_mps = self.current_east_mps + self._wander_e.step()
-        wind = max(0.0, s.wind_speed_mps + self._gust.step())
-        d.wind_speed_mps = wind
-        d.wind_to_north_mps = wind * self._wind_to[0]
-        d.wind_to_east_mps = wind * self._wind_to[1]
+        if self._steps % self.SLOW_EVERY == 0:
+            self._wander_n.step()
+            self._wander_e.step()
+            wind = max(0.0, s.wind_speed_mps + self._gust.step())
+            d.wind_speed_mps = wind
+            d.wind_to_north_mps = wind * self._wind_to[0]
+            d.wind_to_east_mps = wind * self._wind_to[1]
+        self._steps += 1
+        d.current_north_mps = self.current_north_mps + self._wander_n.value
+        d.current_east_mps = self.current_east_mps + self._wander_e.value
         drift_n = d.current_north_mps + s.leeway_fraction * d.wind_to_north_mps
         drift_e = d.current_east_mps + s.leeway_fraction * d.wind_to_east_mps
         if self.swell.active:

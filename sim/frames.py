@@ -1,11 +1,16 @@
 """Frame builders for the emulated nodes, on the shared contract in `canbus/`.
 
-Custom frames come from the project DBC through cantools. `encode_custom` validates every call; the
-plant sends some hundred custom frames per simulated second, so `CustomFrame` checks the signal set
-once and then encodes with the same cantools message object without per-call validation.
+Custom frames come from the project DBC. `canbus.custom.encode_custom` validates every call, and the
+plant sends some two hundred custom frames per simulated second, so `CustomFrame` checks the signal
+set once, then encodes with cantools' own scaling (`numeric_scaled_to_raw`). When every signal of the
+message is a whole, byte-aligned 8/16/32-bit integer in one byte order (the Tokimec, ACS300 and
+NODE_STATUS frames), the byte layout is compiled from the DBC into one `struct.Struct`; otherwise
+cantools packs the bits. `tests/sim/test_sim_frames.py` checks both paths byte for byte against
+`encode_custom`.
 """
 from __future__ import annotations
 
+import struct
 from typing import Sequence
 
 import can
@@ -13,20 +18,60 @@ import can
 from canbus import custom
 from canbus.n2k import encode_pgn
 
+_STRUCT_CODES = {(8, False): "B", (8, True): "b", (16, False): "H", (16, True): "h", (32, False): "I", (32, True): "i"}
+
+
+def _compile_layout(message) -> tuple[struct.Struct, list] | None:
+    """A struct for the message when its signals tile the payload as whole bytes, else None."""
+    orders = {s.byte_order for s in message.signals}
+    if len(orders) != 1 or any(s.is_float or s.is_multiplexer for s in message.signals):
+        return None
+    big = orders == {"big_endian"}
+    placed = []
+    for s in message.signals:
+        code = _STRUCT_CODES.get((s.length, s.is_signed))
+        if code is None or s.start % 8 != (7 if big else 0):
+            return None
+        placed.append((s.start // 8, code, s))
+    placed.sort(key=lambda item: item[0])
+    position = 0
+    for first_byte, code, s in placed:
+        if first_byte != position:
+            return None
+        position += s.length // 8
+    if position != message.length:
+        return None
+    layout = struct.Struct((">" if big else "<") + "".join(code for _, code, _ in placed))
+    limits = [(s.name, s.conversion.numeric_scaled_to_raw,
+               -(1 << (s.length - 1)) if s.is_signed else 0,
+               (1 << (s.length - 1)) - 1 if s.is_signed else (1 << s.length) - 1) for _, _, s in placed]
+    return layout, limits
+
 
 class CustomFrame:
-    """Encoder for one DBC message; values must be SI and in range (the plant's physics keeps them so)."""
+    """Encoder for one DBC message; signal values in SI. Out-of-range values saturate at the field's
+    limits (a sensor pegs; it does not wrap)."""
 
     def __init__(self, name: str, **example: float | int) -> None:
         custom.encode_custom(name, **example)          # one validated encode: names and ranges
         self._message = custom.database().get_message_by_name(name)
         self.frame_id = self._message.frame_id
         self.name = name
+        self._compiled = _compile_layout(self._message)
+
+    def payload(self, **signals: float | int) -> bytes:
+        if self._compiled is None:
+            return self._message.encode(signals, scaling=True, padding=False, strict=False)
+        layout, limits = self._compiled
+        raw = []
+        for name, to_raw, low, high in limits:
+            value = to_raw(signals[name])
+            raw.append(low if value < low else high if value > high else value)
+        return layout.pack(*raw)
 
     def build(self, t: float, **signals: float | int) -> can.Message:
-        data = self._message.encode(signals, scaling=True, padding=False, strict=False)
-        return can.Message(timestamp=t, arbitration_id=self.frame_id, is_extended_id=False, data=data,
-                           check=False)
+        return can.Message(timestamp=t, arbitration_id=self.frame_id, is_extended_id=False,
+                           data=self.payload(**signals), check=False)
 
 
 def pgn_frames(t: float, pgn: int, fields: dict, source: int) -> Sequence[can.Message]:

@@ -89,7 +89,7 @@ class Plant:
                                seed, DT)
         self.power_model = PowerModel()
         self.power = self.power_model.step(0.0, 0.0, "idle", 0.0)
-        self._power_schedule = RateSchedule(10.0)
+        self._power_schedule = RateSchedule(10)
         self.actuator = RudderActuator(DT, deadband=config.rudder_deadband, resolution=config.rudder_resolution)
         self.drive = Acs300Drive(SPEED_CURVES[config.speed_curve])
         self.receiver = GnssReceiver(DT, config.gps_latency_s, config.gps_startup_s, config.gps_antenna_forward_m,
@@ -135,6 +135,7 @@ class Plant:
         return out
 
     def emulating(self, key: str, t: float) -> bool:
+        """Whether the plant sends this node's frames at time t (configured, and no real one heard)."""
         return key in self.config.emulate and not self.presence.present(key, t)
 
     def _receive(self, msg: can.Message, t: float) -> None:
@@ -176,10 +177,15 @@ class Plant:
         """Frames refused while taking commands, counted by reason (canbus.frames.BusDecoder)."""
         return self.decoder.rejected
 
+    def _emulated(self, t: float) -> frozenset[str]:
+        present = self.presence.present_keys(t)
+        return self.config.emulate - present if present else self.config.emulate
+
     def _advance(self, tick: int, t: float, out: list[can.Message]) -> None:
-        emulating = self.emulating
+        emulated = self._emulated(t)
         faults = self.faults
-        if emulating("rudder", t) and self.rudder_node.powered:
+        phase = tick % TICKS_PER_SECOND
+        if "rudder" in emulated and self.rudder_node.powered:
             self.rudder_node.step(DT)
         self.drive.step(t)
         v = self.vessel
@@ -193,27 +199,29 @@ class Plant:
             self.power = self.power_model.step(t, v.water_speed_mps, self.rudder_node.power_state, solar_w)
         new_solution = self.gps.update_solution(tick, t)
 
-        if emulating("gps200", t) and Fault.GPS_OUTAGE not in faults:
+        # Each node is looked at only on the ticks where one of its schedules is due.
+        if self.gps.busy[phase] and "gps200" in emulated and Fault.GPS_OUTAGE not in faults:
             self.gps.emit(tick, t, out, new_solution)
-        if emulating("imu", t):
+        if self.imu.busy[phase] and "imu" in emulated:
             self.imu.emit(tick, t, out)
-        if emulating("dst800", t) and Fault.DST800_OUTAGE not in faults:
+        if self.dst800.busy[phase] and "dst800" in emulated and Fault.DST800_OUTAGE not in faults:
             self.dst800.emit(tick, t, out)
-        if emulating("wso100", t) and Fault.WSO100_OUTAGE not in faults:
+        if self.wso100.busy[phase] and "wso100" in emulated and Fault.WSO100_OUTAGE not in faults:
             self.wso100.emit(tick, t, out)
-        if emulating("rudder", t):
+        if self.rudder_node.busy[phase] and "rudder" in emulated:
             self.rudder_node.emit(tick, t, out)
-        if emulating("acs300", t):
+        if self.acs300.busy[phase] and "acs300" in emulated:
             self.acs300.emit(tick, t, out)
-        if emulating("power", t) and Fault.POWER_OUTAGE not in faults:
+        if self.power_node.busy[phase] and "power" in emulated and Fault.POWER_OUTAGE not in faults:
             self.power_node.emit(tick, t, out)
-        if emulating("rc", t):
+        if "rc" in emulated:
             first_rc = len(out)
             self.rc.emit(tick, t, out)
             for msg in out[first_rc:]:       # on the bus our own actuators hear the RC node too
                 self._apply_command(msg)
-        self.hil.emit(tick, t, out)
-        if Fault.CAN_GARBAGE in faults:
+        if self.hil.busy[phase]:
+            self.hil.emit(tick, t, out)
+        if Fault.CAN_GARBAGE in faults and self.garbage.busy[phase]:
             self.garbage.emit(tick, t, out)
 
     # --- truth -------------------------------------------------------------------------------------

@@ -51,3 +51,11 @@ class Presence:
     def present(self, key: str, t: float) -> bool:
         last = self._last_heard.get(key)
         return last is not None and t - last < PRESENCE_TIMEOUT_S
+
+    def present_keys(self, t: float) -> frozenset[str]:
+        """The nodes heard within the timeout; forgets the others (usually there are none)."""
+        if not self._last_heard:
+            return frozenset()
+        for key in [k for k, last in self._last_heard.items() if t - last >= PRESENCE_TIMEOUT_S]:
+            del self._last_heard[key]
+        return frozenset(self._last_heard)

@@ -5,12 +5,12 @@ from __future__ import annotations
 from canbus.nodes import ACS300_PARAM_CURRENT_COMMAND, Acs300Command, Acs300Status
 from sim.frames import CustomFrame
 from sim.propulsion import Acs300Drive
-from sim.schedule import RateSchedule
+from sim.schedule import RateSchedule, busy_pattern
 
 # The drive's fault flag in the heartbeat status word. canbus names only BOOTING and STANDBY (the bits
 # the firmware reads); the plant marks its latched stall fault in the low bit.
 ACS300_FAULT = 0x0001
-HEARTBEAT_HZ = 10.0
+HEARTBEAT_HZ = 10
 
 
 class Acs300Node:
@@ -21,6 +21,7 @@ class Acs300Node:
         self.drive = drive
         self.powered = True
         self.schedule = RateSchedule(HEARTBEAT_HZ, phase_ticks=10)
+        self.busy = busy_pattern(self.schedule)
         self.heartbeat = CustomFrame("ACS300_HEARTBEAT", data_a=0, data_b=0, voltage=0, status=0)
 
     def on_velocity_command(self, command_bits: int) -> None:

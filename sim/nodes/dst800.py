@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from sim.frames import pgn_frames
 from sim.nodes import DST800_ADDRESS
-from sim.schedule import RateSchedule
+from sim.schedule import RateSchedule, busy_pattern
 
 PADDLE_WHEEL = 0
 KELVIN = 273.15
@@ -15,7 +15,8 @@ class Dst800Node:
     def __init__(self, plant) -> None:
         self.plant = plant
         self.rng = plant.rng("dst800")
-        self.schedule = RateSchedule(1.0, phase_ticks=11)
+        self.schedule = RateSchedule(1, phase_ticks=11)
+        self.busy = busy_pattern(self.schedule)
         self.sid = 0
 
     def emit(self, tick: int, t: float, out: list) -> None:

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import can
 
-from sim.schedule import RateSchedule
+from sim.schedule import RateSchedule, busy_pattern
 
 _GPS_POSITION_RAPID_ID = 0x09F8010A        # 129025 from a phantom source 10
 _GNSS_POSITION_ID = 0x0DF8050A             # 129029 (fast packet) from source 10
@@ -12,7 +12,8 @@ _GNSS_POSITION_ID = 0x0DF8050A             # 129029 (fast packet) from source 10
 class GarbageSource:
     def __init__(self, rng) -> None:
         self.rng = rng
-        self.schedule = RateSchedule(10.0, phase_ticks=29)
+        self.schedule = RateSchedule(10, phase_ticks=29)
+        self.busy = busy_pattern(self.schedule)
         self._kind = 0
 
     def _random(self, n: int) -> bytes:

@@ -7,7 +7,7 @@ import math
 from sim.gnss import GnssFix, GnssReceiver
 from sim.nodes import GPS200_ADDRESS
 from sim.frames import pgn_frames
-from sim.schedule import RateSchedule
+from sim.schedule import RateSchedule, busy_pattern
 
 DESIRED_MODE_AUTO = 3
 METHOD_NO_GNSS, METHOD_GNSS_FIX = 0, 1
@@ -23,10 +23,12 @@ class Gps200Node:
         self.latest = GnssFix(None, math.nan, math.nan, math.nan, math.nan, math.nan, math.nan, 0)
         self.latest_latlon: tuple[float | None, float | None] = (None, None)
         self.sid = 0
-        self.solution_schedule = RateSchedule(4.0, phase_ticks=3)
-        self.position_schedule = RateSchedule(5.0, phase_ticks=3)   # coincides with a solution once a second
-        self.dop_schedule = RateSchedule(10.0, phase_ticks=5)
-        self.second_schedule = RateSchedule(1.0, phase_ticks=6)
+        self.solution_schedule = RateSchedule(4, phase_ticks=3)
+        self.position_schedule = RateSchedule(5, phase_ticks=3)   # coincides with a solution once a second
+        self.dop_schedule = RateSchedule(10, phase_ticks=5)
+        self.second_schedule = RateSchedule(1, phase_ticks=6)
+        self.busy = busy_pattern(self.solution_schedule, self.position_schedule, self.dop_schedule,
+                                 self.second_schedule)
 
     def update_solution(self, tick: int, t: float) -> bool:
         """The receiver computes a solution every 0.25 s whether or not it is heard (runs always)."""

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from canbus.nodes import HilError, HilStatus, NodeId
 from sim.nodes import NODE_STATUS_HZ, NodeStatusFrame
-from sim.schedule import RateSchedule
+from sim.schedule import RateSchedule, busy_pattern
 
 _STATUS_BITS = {"rudder": HilStatus.RUDDER_PRESENT, "acs300": HilStatus.ACS300_PRESENT, "rc": HilStatus.RC_PRESENT}
 _ERROR_BITS = {"gps200": HilError.GPS_PRESENT, "dst800": HilError.DST800_PRESENT, "imu": HilError.IMU_PRESENT}
@@ -16,6 +16,7 @@ class HilNode:
         self.plant = plant
         self.schedule = RateSchedule(NODE_STATUS_HZ, phase_ticks=23)
         self.status_frame = NodeStatusFrame(NodeId.HIL)
+        self.busy = busy_pattern(self.schedule)
 
     def emit(self, tick: int, t: float, out: list) -> None:
         if not self.schedule.due(tick):

@@ -9,9 +9,9 @@ from canbus.nodes import ImuStatus, NodeId
 from sim.environment import GRAVITY
 from sim.frames import CustomFrame
 from sim.nodes import NODE_STATUS_HZ, NodeStatusFrame
-from sim.schedule import RateSchedule
+from sim.schedule import RateSchedule, busy_pattern
 
-TOKIMEC_HZ = 25.0
+TOKIMEC_HZ = 25
 # Aligned, compass calibrated, temperature/accelerometer/gyro/detection/processor/all sensors OK.
 TOKIMEC_STATUS_OK = 0x0020 | 0x0040 | 0x0200 | 0x0400 | 0x0800 | 0x1000 | 0x2000 | 0x4000
 
@@ -25,6 +25,7 @@ class ImuNode:
         self.schedule = RateSchedule(TOKIMEC_HZ, phase_ticks=1)
         self.status_schedule = RateSchedule(NODE_STATUS_HZ, phase_ticks=7)
         self.status_frame = NodeStatusFrame(NodeId.IMU)
+        self.busy = busy_pattern(self.schedule, self.status_schedule)
         self.attitude = CustomFrame("IMU_DATA", yaw=0.0, pitch=0.0, roll=0.0)
         self.rates = CustomFrame("ANG_VEL_DATA", x_rate=0.0, y_rate=0.0, z_rate=0.0)
         self.accel = CustomFrame("ACCEL_DATA", x_accel=0.0, y_accel=0.0, z_accel=0.0)

@@ -6,7 +6,7 @@ from canbus.dc_source import SOLAR_ARRAY_1
 from canbus.nodes import NodeId
 from sim.frames import pgn_frames
 from sim.nodes import NODE_STATUS_HZ, SOLAR_CHARGER_ADDRESS, NodeStatusFrame
-from sim.schedule import RateSchedule
+from sim.schedule import RateSchedule, busy_pattern
 
 
 class PowerNode:
@@ -15,10 +15,12 @@ class PowerNode:
     def __init__(self, plant, solar: bool) -> None:
         self.plant = plant
         self.solar = solar
-        self.battery_schedule = RateSchedule(10.0, phase_ticks=6)
-        self.solar_schedule = RateSchedule(2.0, phase_ticks=17)
+        self.battery_schedule = RateSchedule(10, phase_ticks=6)
+        self.solar_schedule = RateSchedule(2, phase_ticks=17)
         self.status_schedule = RateSchedule(NODE_STATUS_HZ, phase_ticks=21)
         self.status_frame = NodeStatusFrame(NodeId.POWER)
+        self.busy = busy_pattern(self.battery_schedule, self.status_schedule,
+                                 *((self.solar_schedule,) if solar else ()))
         self.sid = 0
         self.solar_sid = 0
 

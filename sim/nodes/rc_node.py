@@ -24,6 +24,7 @@ THROTTLE_DEADBAND = 43
 BIN_EDGES_DEG = (0, 6, 11, 16, 21, 26, 31, 36, 40)
 BIN_OUTPUTS_DEG = (0, 6, 12, 18, 23, 28, 33, 39, 45)
 BIN_UP_MARGIN_RAD, BIN_DOWN_MARGIN_RAD = 0.0349, 0.0436
+_MANUAL, _CONNECTED = int(RcStatus.MANUAL_MODE), int(RcStatus.TRANSMITTER_CONNECTED)
 
 
 @dataclass
@@ -100,23 +101,27 @@ class RcNode:
 
     def status(self) -> int:
         tx = self.transmitter
-        return int((RcStatus.TRANSMITTER_CONNECTED if tx.on else 0) | (RcStatus.MANUAL_MODE if tx.on and tx.manual else 0))
+        return (_CONNECTED if tx.on else 0) | (_MANUAL if tx.on and tx.manual else 0)
 
     def emit(self, tick: int, t: float, out: list) -> None:
         tx = self.transmitter
         status = self.status()
         if self.status_schedule.due(tick) or status != self._last_status:
             out.append(self.status_frame.build(t, status, 0, self.plant.power.electronics_voltage_v))
-        entering_manual = bool(status & RcStatus.MANUAL_MODE) and not (self._last_status or 0) & RcStatus.MANUAL_MODE
+        entering_manual = bool(status & _MANUAL) and not (self._last_status or 0) & _MANUAL
         self._last_status = status
         if tx.on and tx.calibrate_requests > self._calibrations_sent:
             self._calibrations_sent = tx.calibrate_requests
             out.append(self.set_state.build(t, calibrate=1, reset=0, enable=1))
-        self._average.append(stick_to_rudder_decidegrees(tx.rudder))
-        rudder = self._bins.step(sum(self._average) / 10.0 * math.pi / 1800.0)
-        if not status & RcStatus.MANUAL_MODE:
+        if not status & _MANUAL:
+            # The filters only matter in manual; each manual session starts them from rest.
+            if self._last_rudder is not None:
+                self._average.extend([0.0] * 10)
+                self._bins.bin = 0
             self._last_rudder = self._last_throttle = None
             return
+        self._average.append(stick_to_rudder_decidegrees(tx.rudder))
+        rudder = self._bins.step(sum(self._average) / 10.0 * math.pi / 1800.0)
         throttle = stick_to_throttle(tx.throttle)
         if entering_manual or rudder != self._last_rudder:
             self._last_rudder = rudder

@@ -15,7 +15,7 @@ from canbus.nodes import NodeId, RudderError, RudderStatus
 from sim.frames import CustomFrame, pgn_frames
 from sim.nodes import NODE_STATUS_HZ, NodeStatusFrame
 from sim.rudder import RUDDER_LIMIT_RAD, RudderActuator
-from sim.schedule import RateSchedule
+from sim.schedule import RateSchedule, busy_pattern
 
 PORT_LIMIT_ADC = 3500          # pot reading at the port limit switch (+45 deg)
 STARBOARD_LIMIT_ADC = 500      # pot reading at the starboard limit switch (-45 deg)
@@ -49,10 +49,11 @@ class RudderNode:
         self.starboard_limit_adc = STARBOARD_LIMIT_ADC if calibrated else 0
         self.motor_inoperable = False
         self.powered = True            # False while the RUDDER_NODE_OUTAGE fault holds
-        self.angle_schedule = RateSchedule(10.0, phase_ticks=8)
-        self.details_schedule = RateSchedule(4.0, phase_ticks=9)
+        self.angle_schedule = RateSchedule(10, phase_ticks=8)
+        self.details_schedule = RateSchedule(4, phase_ticks=9)
         self.status_schedule = RateSchedule(NODE_STATUS_HZ, phase_ticks=14)
         self.status_frame = NodeStatusFrame(NodeId.RUDDER)
+        self.busy = busy_pattern(self.angle_schedule, self.details_schedule, self.status_schedule)
         self.details = CustomFrame("RUDDER_DETAILS", pot_adc=0, port_limit_adc=0, starboard_limit_adc=0,
                                    enabled=1, calibrated=0, calibrating=0, starboard_limit_hit=0, port_limit_hit=0)
         self._stall_timer = 0.0
@@ -74,7 +75,8 @@ class RudderNode:
     def on_set_tx_rate(self, angle_hz: int, details_hz: int) -> None:
         for schedule, hz in ((self.angle_schedule, angle_hz), (self.details_schedule, details_hz)):
             if 1 <= hz <= 100:           # 0xFF = unchanged, 0 = not implemented
-                schedule.set_rate(float(hz))
+                schedule.set_rate(hz)
+        self.busy = busy_pattern(self.angle_schedule, self.details_schedule, self.status_schedule)
 
     # --- physics and node logic, every plant step ------------------------------------------------
     @property

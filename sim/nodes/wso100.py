@@ -6,7 +6,7 @@ import math
 
 from sim.frames import pgn_frames
 from sim.nodes import WSO100_ADDRESS
-from sim.schedule import RateSchedule
+from sim.schedule import RateSchedule, busy_pattern
 
 APPARENT = 2
 OUTSIDE_TEMPERATURE, OUTSIDE_HUMIDITY = 1, 1
@@ -27,8 +27,9 @@ class Wso100Node:
 
     def __init__(self, plant) -> None:
         self.plant = plant
-        self.wind_schedule = RateSchedule(10.0, phase_ticks=2)
-        self.air_schedule = RateSchedule(2.0, phase_ticks=13)
+        self.wind_schedule = RateSchedule(10, phase_ticks=2)
+        self.air_schedule = RateSchedule(2, phase_ticks=13)
+        self.busy = busy_pattern(self.wind_schedule, self.air_schedule)
         self.sid = 0
 
     def emit(self, tick: int, t: float, out: list) -> None:
