@@ -69,6 +69,7 @@ class _Download:
     mission_type: int
     items: tuple[MissionItem, ...]   # MAVLink numbering (home first in the rover profile)
     requested: bool = False
+    all_sent: bool = False           # the last item went out; only the final ack is outstanding
     deadline: float = 0.0
     retries: int = 0
 
@@ -93,8 +94,11 @@ class MissionService:
         return getattr(self.ctx.mavlink, result.value)
 
     def _busy_with_other(self, partner: tuple[int, int]) -> bool:
-        transfer = self._upload or self._download
-        return transfer is not None and transfer.partner != partner
+        """Another ground station's upload, or its download not yet fully served, is in progress."""
+        if self._upload is not None:
+            return self._upload.partner != partner
+        download = self._download
+        return download is not None and download.partner != partner and not download.all_sent
 
     def _wire_items(self) -> tuple[MissionItem, ...]:
         """The stored mission in MAVLink numbering."""
@@ -239,6 +243,7 @@ class MissionService:
         if download is not None and download.partner == partner:
             items = download.items
             download.requested = True
+            download.all_sent |= msg.seq == len(items) - 1
             download.retries = 0
             download.deadline = t + REQUEST_TIMEOUT_S
         else:

@@ -260,3 +260,15 @@ def test_mission_set_current_message_refusal():
     h.send(h.gcs.mav.mission_set_current_encode(1, 1, 5))
     assert h.gcs.received("MISSION_CURRENT") == []
     assert h.gcs.texts() == ["Mission current refused: no mission item 4"]
+
+
+def test_a_download_whose_final_ack_was_lost_does_not_block_another_station():
+    qgc, other = GroundStation("qgc"), GroundStation("other", sysid=200, compid=190)
+    core, h = make("rover", 200, qgc, other)
+    core.load_waypoints(1)
+    h.send(qgc.mav.mission_request_list_encode(1, 1, 0), "qgc")
+    h.send(qgc.mav.mission_request_int_encode(1, 1, 0, 0), "qgc")
+    h.send(qgc.mav.mission_request_int_encode(1, 1, 1, 0), "qgc")   # last item; its MISSION_ACK never comes
+    assert [m.seq for m in qgc.received("MISSION_ITEM_INT")] == [0, 1]
+    result, _ = upload(h, plan(other, 2), station="other")
+    assert result == mavlink.MAV_MISSION_ACCEPTED and len(core.mission.items()) == 2
