@@ -122,6 +122,7 @@ async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None) -> Timi
     from autopilot.core import AutopilotCore
     from autopilot.mavlink import MavlinkServices
     from autopilot.params import ParameterStore
+    from autopilot.persistence import MissionFile, MissionKeeper
     from canbus.bus import open_bus_from_config
     from gcs_bridge.link import MavlinkLink
 
@@ -132,18 +133,24 @@ async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None) -> Timi
         for problem in params.load(params_path):
             log.warning("parameters: %s", problem)
     core = AutopilotCore(params)
+    mission_path = cfg.path("parameters", "mission_storage")
+    keeper = MissionKeeper(core, MissionFile(mission_path)) if mission_path is not None else None
+    for problem in keeper.restore(0.0) if keeper is not None else ():
+        log.warning("mission: %s", problem)
     services = MavlinkServices(core, system_id=vehicle["system_id"], component_id=vehicle["component_id"],
                                profile=mavlink_cfg["profile"], telemetry=mavlink_cfg["telemetry"])
     link = MavlinkLink.from_config(cfg)
     bus = bus or open_bus_from_config(cfg)
 
-    def save_parameters(_t: float) -> None:
+    def persist(t: float) -> None:
         if params_path is not None and services.take_save_request():
             result = params.save(params_path)
             if not result.accepted:
                 log.error("parameters not saved: %s", result.reason)
+        if keeper is not None and (problem := keeper.after_step(t)):
+            log.error("mission not saved: %s", problem)
 
-    shell = AutopilotShell(core, services, bus, link, after_step=save_parameters)
+    shell = AutopilotShell(core, services, bus, link, after_step=persist)
     await link.open()
     log.info("autopilot running: CAN %s, MAVLink %s", cfg.section("can")["interface"],
              ", ".join(mavlink_cfg["endpoints"]))
