@@ -37,6 +37,7 @@ from canbus.frames import BusDecoder
 
 NOMINAL_DT = 0.01
 MAX_DT = 0.1        # a longer gap (a stalled shell) is integrated as this, not extrapolated blindly
+_OUTLIERS = frozenset({FixVerdict.SLEW, FixVerdict.ZERO, FixVerdict.OUT_OF_RANGE})
 SEVERITY_EMERGENCY, SEVERITY_CRITICAL, SEVERITY_WARNING, SEVERITY_NOTICE, SEVERITY_INFO = 0, 2, 4, 5, 6
 
 
@@ -100,6 +101,7 @@ class AutopilotCore:
         self.course = math.nan
         self.yaw_rate = 0.0
         self.position_fix = False
+        self.fixes_discarded = 0
         self.home: tuple[float, float] | None = None
         # inputs from the ground station
         self.gcs_last_t = 0.0
@@ -191,20 +193,27 @@ class AutopilotCore:
             dn, de = antenna_offset_ne(heading, g.gps_x, g.gps_y)
             north, east = north - dn, east - de
         self.north, self.east = north, east
-        self.position_fix = self.gps_filter.ready and s.gnss_mode in (GNSS_MODE_2D, GNSS_MODE_3D)
+        self.position_fix = (self.gps_filter.ready and s.gnss_mode in (GNSS_MODE_2D, GNSS_MODE_3D)
+                             and t - self.last_fix_t <= g.limits.gps_bad_timeout)
+        if self.home is None and self.position_fix:
+            self.home = self.frame.to_global(north, east)  # the boat's centre, not its GPS antenna
+            self._event(t, EventKind.INFO, f"Home set to {self.home[0]:.7f}, {self.home[1]:.7f}", SEVERITY_INFO)
 
     def _offer_fix(self, t: float, lat: float, lon: float, fix_3d: bool, repeat: bool) -> None:
         verdict = self.gps_filter.offer(t, lat, lon, fix_3d)
         if verdict is not FixVerdict.ACCEPTED:
-            if verdict is FixVerdict.SLEW or verdict is FixVerdict.ZERO:
-                self._event(t, EventKind.INFO, f"GPS fix {lat:.7f}, {lon:.7f} discarded ({verdict.value})",
-                            SEVERITY_INFO, verdict=verdict.value)
+            if verdict in _OUTLIERS:
+                if not self.fixes_discarded:  # one report per episode, not one per fix
+                    self._event(t, EventKind.INFO, f"GPS fixes discarded as outliers ({verdict.value}: "
+                                f"{lat:.7f}, {lon:.7f})", SEVERITY_WARNING, verdict=verdict.value)
+                self.fixes_discarded += 1
             return
+        if self.fixes_discarded:
+            self._event(t, EventKind.INFO, f"GPS fixes accepted again after {self.fixes_discarded} outliers",
+                        SEVERITY_NOTICE, discarded=self.fixes_discarded)
+            self.fixes_discarded = 0
         if self.frame is None:
             self.frame = LocalFrame(lat, lon)
-            if self.home is None:
-                self.home = (lat, lon)
-                self._event(t, EventKind.INFO, f"Home set to {lat:.7f}, {lon:.7f}", SEVERITY_INFO)
         self.last_fix_t = t
         if repeat and self.fix_lat == lat and self.fix_lon == lon:
             return  # keeps the GPS counted as good, but stale data must not pull the estimate back

@@ -61,11 +61,12 @@ PARAMETERS: tuple[ParamSpec, ...] = (
     ParamSpec("MIS_THROTTLE", 1.0, 0.0, 1.0, "",
               "Fixed open-loop throttle in Auto and Return when no speed setpoint is set "
               "(the thesis ran missions at full throttle)."),
-    ParamSpec("SPD_KP", 0.5, 0.0, 5.0, "1/(m/s)", "Speed controller proportional gain."),
-    ParamSpec("SPD_KI", 0.2, 0.0, 5.0, "1/m", "Speed controller integral gain."),
-    ParamSpec("SPD_FF", 0.55, 0.0, 2.0, "1/(m/s)",
-              "Speed controller feed-forward: throttle per m/s of setpoint (1/1.8 for the thesis' "
-              "linear throttle-to-speed map)."),
+    ParamSpec("SPD_KP", 0.1, 0.0, 5.0, "1/(m/s)",
+              "Speed controller proportional gain (low: the DST800 reports water speed at only 1 Hz)."),
+    ParamSpec("SPD_KI", 0.05, 0.0, 5.0, "1/m", "Speed controller integral gain."),
+    ParamSpec("SPD_FF", 0.53, 0.0, 2.0, "1/(m/s)",
+              "Speed controller feed-forward: throttle per m/s of setpoint (about 1/1.9, full throttle "
+              "giving 1.9 m/s, thesis §3.2)."),
     ParamSpec("SPD_MAX", 2.0, 0.1, 5.0, "m/s", "Largest speed setpoint accepted."),
     # --- health and faults (thesis §2.7, firmware_facts §3.3) ---
     ParamSpec("GCS_TIMEOUT", 30.0, 1.0, 3600.0, "s",

@@ -201,3 +201,50 @@ def test_auto_refused_while_a_core_subsystem_is_missing():
     assert uncalibrated.core.start_rudder_calibration(uncalibrated.t).accepted
     assert uncalibrated.run_until_true(lambda: uncalibrated.core.snapshot().health["rudder"].active, timeout=30.0)
     assert uncalibrated.start_mission(0).accepted
+
+
+def test_relative_pattern_with_speed_item_and_rtl_over_the_wire():
+    """A LOCAL_OFFSET_NED pattern run from wherever the boat is, a DO_CHANGE_SPEED item at its place,
+    then RTL: the boat comes home and holds. Frames pass as rebuilt python-can Messages."""
+    from autopilot.api import MissionItem
+    lockstep, plant, frame = make(heading_deg=90.0)
+    lockstep.wire = True
+    lockstep.run_for(30.0, lambda ls, t: ls.manual(0.0, 0.6) and None)  # motor off east under manual
+    assert plant.truth.east_m > 20.0                   # the pattern starts here, not at home
+    start_east = plant.truth.east_m
+    offset = int(MissionFrame.LOCAL_OFFSET_NED)
+    items = [MissionItem(0, offset, 16, 0.0, 60.0),
+             MissionItem(1, offset, 178, 0.0, 0.0, param1=0.0, param2=1.0, param3=-1.0),
+             MissionItem(2, offset, 16, 80.0, 60.0),
+             MissionItem(3, int(MissionFrame.GLOBAL), 20, 0.0, 0.0)]
+    assert lockstep.upload(items).result.name == "ACCEPTED"
+    assert lockstep.start_mission(0).accepted
+    reached = lambda seq: any(e.kind is EventKind.WAYPOINT_REACHED and e.data["seq"] == seq  # noqa: E731
+                              for e in lockstep.events[-6:])
+    assert lockstep.run_until_true(lambda: reached(0), timeout=120.0)
+    assert abs(plant.truth.east_m - (start_east + 60.0)) < 11.0
+    lockstep.run_for(30.0)
+    assert lockstep.core.snapshot().speed_setpoint_mps == 1.0
+    assert plant.truth.water_speed_mps == pytest.approx(1.0, abs=0.05)  # closed-loop water speed
+    assert lockstep.run_until_true(lambda: lockstep.core.snapshot().mode is Mode.RETURN, timeout=200.0)
+    assert lockstep.run_until_true(lambda: lockstep.core.snapshot().mode is Mode.HOLD, timeout=400.0)
+    home_n, home_e = frame.to_local(*lockstep.core.snapshot().home)
+    assert math.hypot(plant.truth.north_m - home_n, plant.truth.east_m - home_e) < 15.0
+    lockstep.run_for(5.0)
+    assert plant.truth.throttle == 0.0
+
+
+def test_garbage_on_the_bus_and_zero_fixes_are_refused_without_harm():
+    lockstep, plant = running_mission()
+    plant.inject("can_garbage")
+    lockstep.run_for(20.0)
+    assert lockstep.core.snapshot().mode is Mode.AUTO
+    assert sum(lockstep.core.decoder.rejected.values()) > 100
+    plant.inject("gps_jump_zero")
+    t0 = lockstep.t
+    assert lockstep.run_until_true(lambda: lockstep.core.snapshot().mode is Mode.FAULT, timeout=11.0)
+    assert lockstep.core.snapshot().fault_reasons == ("gps bad",)
+    assert lockstep.t - t0 == pytest.approx(10.0, abs=0.5)
+    outliers = [e for e in lockstep.events if e.data.get("verdict") == "zero"]
+    assert len(outliers) == 1  # one report per episode
+    assert abs(lockstep.core.snapshot().lat_deg) > 1.0  # the estimate never jumped to (0, 0)

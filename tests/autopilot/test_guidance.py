@@ -92,3 +92,16 @@ def test_speed_controller_feed_forward_and_integral():
     assert last == pytest.approx(0.55 + 0.25 + 0.2 * 0.5)  # 1 s of 0.5 m/s error
     assert pi.throttle(5.0, 0.0, 0.01, 0.5, 0.2, 0.55) == 1.0   # saturates, integral frozen
     assert pi.integral == pytest.approx(0.5)
+
+
+def test_speed_controller_settles_on_a_1_hz_sensor_with_default_gains():
+    """Instant plant (speed = 1.9 x throttle, thesis §3.2) sampled at 1 Hz like the DST800."""
+    from autopilot.params import ParameterStore
+    store = ParameterStore()
+    kp, ki, ff = store.get("SPD_KP"), store.get("SPD_KI"), store.get("SPD_FF")
+    pi, measured, speed = SpeedController(), 0.0, 0.0
+    for k in range(6000):
+        if k % 100 == 0:
+            measured = speed
+        speed = 1.9 * pi.throttle(1.0, measured, 0.01, kp, ki, ff)
+    assert speed == pytest.approx(1.0, abs=0.01)
