@@ -18,44 +18,41 @@ import time
 import uuid
 
 from autopilot.loop_timing import DeadlineSchedule, TimingStats
-from evaluation.core_driver import CoreDriver
-from evaluation.runner import (GCS_HEARTBEAT_TICKS, PERIOD_S, EvaluationSpec, _make_core, _make_plant,
-                               evaluate, mission_items, resolve_mission)
+from evaluation.lockstep import Lockstep
+from evaluation.runner import (FIX_TIMEOUT_S, GCS_HEARTBEAT_TICKS, PERIOD_S, EvaluationSpec, make_core,
+                               make_plant, evaluate, mission_items, resolve_mission)
 
 
-def _fly_until_fix(plant, core, driver) -> tuple[int, list]:
-    tick, actuators = 0, []
-    while not core.snapshot().position_fix:
-        t = tick * PERIOD_S
-        if tick % GCS_HEARTBEAT_TICKS == 0:
-            driver.gcs_heartbeat(t)
-        actuators = core.step(t, plant.step(t, actuators))
-        tick += 1
-    return tick, actuators
+class _TimedCore:
+    """The core with the compute time of each `step` recorded; everything else passes through."""
+
+    def __init__(self, core, stats: TimingStats) -> None:
+        self._core = core
+        self.stats = stats
+
+    def step(self, t: float, frames):
+        started = time.perf_counter()
+        actuators = self._core.step(t, frames)
+        self.stats.record(time.perf_counter() - started, 0.0)
+        return actuators
+
+    def __getattr__(self, name: str):
+        return getattr(self._core, name)
 
 
 def lockstep_figures(mission: str = "trapezoid", seconds: float = 300.0) -> dict[str, float]:
     """Core step compute time in Auto, and the speed-up of a full `evaluate` over `seconds` of mission."""
-    name, waypoints, start = resolve_mission(mission)
-    spec = EvaluationSpec(mission=mission)
-    plant, core = _make_plant(spec, start), _make_core()
-    driver = CoreDriver(core, None)
-    driver.upload_mission(0.0, mission_items(waypoints))
-    tick, actuators = _fly_until_fix(plant, core, driver)
-    driver.set_actuators_enabled(tick * PERIOD_S, True)
-    driver.start_mission(tick * PERIOD_S, 0)
-    stats = TimingStats(capacity=round(seconds / PERIOD_S))
-    clock = time.perf_counter
-    for _ in range(round(seconds / PERIOD_S)):
-        t = tick * PERIOD_S
-        if tick % GCS_HEARTBEAT_TICKS == 0:
-            driver.gcs_heartbeat(t)
-        frames = plant.step(t, actuators)
-        started = clock()
-        actuators = core.step(t, frames)
-        stats.record(clock() - started, 0.0)
-        tick += 1
-    summary = stats.summary()
+    _name, waypoints, start = resolve_mission(mission)
+    core = make_core()
+    timed = _TimedCore(core, TimingStats())
+    lock = Lockstep(make_plant(EvaluationSpec(mission=mission), start), timed, PERIOD_S)
+    lock.upload(mission_items(waypoints))
+    lock.run_until_true(lambda: core.snapshot().position_fix, FIX_TIMEOUT_S)
+    core.set_actuators_enabled(lock.t, True)
+    lock.start_mission(0)
+    timed.stats = TimingStats(capacity=round(seconds / PERIOD_S))  # only the steps in Auto count
+    lock.run_for(seconds)
+    summary = timed.stats.summary()
     record = evaluate(EvaluationSpec(mission=mission, horizon_s=seconds))
     return {"control_step_median_ms": summary["compute_median_ms"], "control_step_p99_ms": summary["compute_p99_ms"],
             "lockstep_speedup": record.summary()["speedup"], "lockstep_mission_s": record.duration_s}
@@ -77,7 +74,7 @@ async def _realtime(seconds: float, log_dir: str) -> dict[str, float]:
     from gcs_bridge.link import MavlinkLink
 
     name, waypoints, start = resolve_mission("trapezoid")
-    plant, core = _make_plant(EvaluationSpec(), start), _make_core()
+    plant, core = make_plant(EvaluationSpec(), start), make_core()
     channel = f"bench-{uuid.uuid4().hex}"  # a private in-process virtual bus
     plant_bus = can.Bus(interface="virtual", channel=channel, receive_own_messages=False)
     shell_bus = can.Bus(interface="virtual", channel=channel, receive_own_messages=False)

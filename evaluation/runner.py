@@ -21,6 +21,7 @@ import numpy as np
 from autopilot.api import EventKind, MissionItem, Mode
 from evaluation.core_driver import CoreDriver
 from evaluation.datalogger import Datalogger
+from evaluation.lockstep import Lockstep
 from evaluation.track import NO_LEG, TrackRecord, make_record
 from survey import geodesy
 from survey.formats import load_mission
@@ -97,7 +98,7 @@ def _local(start: StartPoint, lat, lon) -> tuple[np.ndarray, np.ndarray]:
     return distance * np.cos(rad), distance * np.sin(rad)
 
 
-def _make_plant(spec: EvaluationSpec, start: StartPoint):
+def make_plant(spec: EvaluationSpec, start: StartPoint):
     from sim.config import PlantConfig
     from sim.plant import Plant
 
@@ -108,7 +109,7 @@ def _make_plant(spec: EvaluationSpec, start: StartPoint):
     return Plant(config, seed=spec.seed)
 
 
-def _make_core():
+def make_core():
     from autopilot.core import AutopilotCore
 
     return AutopilotCore()
@@ -124,8 +125,8 @@ def evaluate(spec: EvaluationSpec, progress: Callable[[float, float], None] | No
     path_length = sum(math.dist(a, b) for a, b in zip([(0.0, 0.0), *waypoints_ne], waypoints_ne))
     horizon = spec.horizon_s if spec.horizon_s is not None else path_length / SLOWEST_EXPECTED_MPS
 
-    plant = _make_plant(spec, start)
-    core = _make_core()
+    plant = make_plant(spec, start)
+    core = make_core()
     logger = Datalogger(spec.log_dir, epoch_s=LOCKSTEP_EPOCH_S, fsync=False, prefix=f"lockstep-{name}") \
         if spec.log_dir else None
     driver = CoreDriver(core, logger)
@@ -140,34 +141,29 @@ def evaluate(spec: EvaluationSpec, progress: Callable[[float, float], None] | No
             raise EvaluationError(f"mission {name} refused: {change.result.value} {change.reason}")
         if logger is not None:
             logger.record_params(0.0, {s.name: core.params.get(s.name) for s in core.params.specs()})
-        return _fly(plant, core, driver, logger, name, waypoints_ne, start, horizon, progress, wall_start)
+        return _fly(plant, core, driver, logger, name, waypoints_ne, horizon, progress, wall_start)
     finally:
         if logger is not None:
             logger.close()
 
 
-def _fly(plant, core, driver, logger, name, waypoints_ne, start, horizon, progress, wall_start) -> TrackRecord:
-    tick = 0
-    actuator_frames: list = []
+def _fly(plant, core, driver, logger, name, waypoints_ne, horizon, progress, wall_start) -> TrackRecord:
+    # The heartbeat is journalled by the driver (replay repeats it), so the harness sends none itself.
+    lock = Lockstep(plant, core, PERIOD_S, gcs_heartbeat_period=None)
 
     def step() -> float:
-        nonlocal tick, actuator_frames
-        t = tick * PERIOD_S
-        if tick % GCS_HEARTBEAT_TICKS == 0:
-            driver.gcs_heartbeat(t)
-        sensor_frames = plant.step(t, actuator_frames)
+        if lock.tick % GCS_HEARTBEAT_TICKS == 0:
+            driver.gcs_heartbeat(lock.tick * PERIOD_S)
+        t = lock.step()
         if logger is not None:
-            logger.record_can(t, sensor_frames)
-        actuator_frames = core.step(t, sensor_frames)
-        if logger is not None:
+            logger.record_can(t, lock.last_sensor_frames)
             logger.record_tick(t, core.snapshot())
-        tick += 1
         return t
 
     while not core.snapshot().position_fix:
         if step() > FIX_TIMEOUT_S:
             raise EvaluationError(f"no position fix after {FIX_TIMEOUT_S:.0f} s of simulated time")
-    t0 = tick * PERIOD_S
+    t0 = lock.tick * PERIOD_S
     for what, result in (("arm", driver.set_actuators_enabled(t0, True)), ("start", driver.start_mission(t0, 0))):
         if not result.accepted:
             raise EvaluationError(f"{what} refused: {result.reason}")
@@ -177,32 +173,31 @@ def _fly(plant, core, driver, logger, name, waypoints_ne, start, horizon, progre
     north, east, leg = [], [], []
     switches: list[tuple[float, float, float]] = []
     steering_to, in_auto, completed = NO_LEG, False, False
+    seen_events = len(lock.events)
     next_progress = 60.0
     energy_start = _energy_wh(plant.truth)
-    t = t0
-    while True:
-        for event in core.drain_events():  # the first pass sees the mode change and waypoint 0
+    mission_time = 0.0
+    while not completed and mission_time < horizon:
+        mission_time = step() - t0
+        for event in lock.events[seen_events:]:  # the first step brings the mode change and waypoint 0
             if event.kind is EventKind.MISSION_CURRENT:
                 steering_to = event.data["seq"]
             elif event.kind is EventKind.MODE_CHANGED:
                 in_auto = event.data["mode"] == Mode.AUTO.value
             elif event.kind is EventKind.WAYPOINT_REACHED:
-                switches.append((t - t0, vessel.north_m, vessel.east_m))
+                switches.append((mission_time, vessel.north_m, vessel.east_m))
             elif event.kind is EventKind.MISSION_COMPLETE:
                 completed = True
-        mission_time = t - t0
-        if completed or mission_time >= horizon:
-            break
-        if progress is not None and mission_time >= next_progress:
-            progress(mission_time, horizon)
-            next_progress += 60.0
-        t = step()
+        seen_events = len(lock.events)
         north.append(vessel.north_m)
         east.append(vessel.east_m)
         leg.append(steering_to if in_auto else NO_LEG)
+        if progress is not None and mission_time >= next_progress:
+            progress(mission_time, horizon)
+            next_progress += 60.0
     return make_record(name, np.arange(len(north)) * PERIOD_S, north, east, leg, (0.0, 0.0), waypoints_ne,
                        switches, energy_wh=_energy_wh(plant.truth) - energy_start, completed=completed,
-                       wall_s=time.perf_counter() - wall_start, simulated_s=tick * PERIOD_S)
+                       wall_s=time.perf_counter() - wall_start, simulated_s=lock.tick * PERIOD_S)
 
 
 def _energy_wh(truth) -> float:

@@ -94,3 +94,13 @@ def test_a_failing_sweep_run_becomes_a_row_with_its_error(tmp_path):
     table = pd.read_csv(out, keep_default_na=False)
     assert table.loc[0, "error"] == "" and "L2_TSTAR=999.0 refused" in table.loc[1, "error"]
     assert math.isclose(float(table.loc[0, "duration_s"]), 5.0, abs_tol=0.02)
+
+
+def test_bench_prints_every_figure(capsys):
+    # figures only: benchmarks are never asserted on timings
+    assert main(["bench", "--lockstep-seconds", "5", "--realtime-seconds", "1", "--stream-seconds", "2"]) == 0
+    out = capsys.readouterr().out
+    for text in ("control step", "lockstep speed-up", "lateness median", "CPU share", "datalogger",
+                 "MAVLink radio stream set", "MAVLink satellite stream set"):
+        assert text in out
+    assert "ERROR" not in out
