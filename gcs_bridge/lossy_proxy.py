@@ -5,13 +5,16 @@
 
 Each direction drops a fraction of datagrams with its own seeded RNG, so runs are reproducible.
 Stalls hold (or drop) everything in both directions for a while, like a radio that stops.
+With `baud`, each direction also carries only baud/10 bytes per second, queueing at most
+`max_queue_s` of data and dropping what does not fit, like a 57600-baud telemetry radio.
 Only loopback addresses are accepted. Command line:
-    python -m gcs_bridge.lossy_proxy --listen 14550 --target 14551 --drop 0.1 --seed 1
+    python -m gcs_bridge.lossy_proxy --listen 14550 --target 14551 --drop 0.1 --seed 1 --baud 57600
 """
 from __future__ import annotations
 
 import argparse
 import asyncio
+import collections
 import ipaddress
 import random
 from dataclasses import dataclass, field
@@ -23,8 +26,9 @@ FORWARD, DROP, HOLD = "forward", "drop", "hold"
 @dataclass
 class DirectionStats:
     forwarded: int = 0
-    dropped: int = 0
-    held: int = 0
+    dropped: int = 0      # lost by the drop rate (or during a dropping stall)
+    held: int = 0         # waited for a stall to end
+    overflowed: int = 0   # did not fit the bandwidth queue
 
 
 class LossModel:
@@ -57,6 +61,25 @@ class LossModel:
         return DROP if lost else FORWARD
 
 
+class BandwidthModel:
+    """A serial radio of `baud` (10 bits per byte) in each direction, queueing up to `max_queue_s`."""
+
+    def __init__(self, baud: int, max_queue_s: float = 1.0) -> None:
+        if baud <= 0 or max_queue_s < 0:
+            raise ValueError("baud must be positive and max_queue_s not negative")
+        self.seconds_per_byte = 10.0 / baud
+        self.max_queue_s = max_queue_s
+        self._free_at = {UP: 0.0, DOWN: 0.0}
+
+    def admit(self, direction: str, size: int, t: float) -> float | None:
+        """When a datagram of `size` bytes handed over at `t` has been carried; None if the queue is full."""
+        start = max(self._free_at[direction], t)
+        if start - t > self.max_queue_s:
+            return None
+        self._free_at[direction] = start + size * self.seconds_per_byte
+        return self._free_at[direction]
+
+
 def _require_loopback(host: str) -> None:
     if not ipaddress.ip_address(host).is_loopback:
         raise ValueError(f"{host} is not a loopback address: the lossy proxy is for tests on 127.0.0.1")
@@ -76,23 +99,24 @@ class _Socket(asyncio.DatagramProtocol):
 @dataclass
 class _Held:
     release_at: float
-    direction: str
     data: bytes
     send: object = field(repr=False)
 
 
 class LossyUdpProxy:
     def __init__(self, target_port: int, *, listen_port: int = 0, host: str = "127.0.0.1",
-                 drop_rate: float = 0.1, seed: int = 0, hold_during_stalls: bool = True) -> None:
+                 drop_rate: float = 0.1, seed: int = 0, hold_during_stalls: bool = True,
+                 baud: int | None = None, max_queue_s: float = 1.0) -> None:
         _require_loopback(host)
         self.host, self.listen_port, self.target = host, listen_port, (host, target_port)
         self.model = LossModel(drop_rate, seed, hold_during_stalls=hold_during_stalls)
+        self.bandwidth = BandwidthModel(baud, max_queue_s) if baud else None
         self.stats = {UP: DirectionStats(), DOWN: DirectionStats()}
         self._downstream: asyncio.DatagramTransport | None = None
         self._upstream: dict[tuple[str, int], asyncio.DatagramTransport] = {}
         self._opening: dict[tuple[str, int], list[bytes]] = {}
-        self._held: list[_Held] = []
-        self._release_task: asyncio.Task | None = None
+        self._held = {UP: collections.deque(), DOWN: collections.deque()}  # FIFO per direction
+        self._release_tasks: dict[str, asyncio.Task] = {}
         self._loop: asyncio.AbstractEventLoop | None = None
 
     @property
@@ -105,8 +129,8 @@ class LossyUdpProxy:
             lambda: _Socket(self._from_client), local_addr=(self.host, self.listen_port))
 
     async def close(self) -> None:
-        if self._release_task is not None:
-            self._release_task.cancel()
+        for task in self._release_tasks.values():
+            task.cancel()
         for transport in self._upstream.values():
             transport.close()
         if self._downstream is not None:
@@ -149,27 +173,35 @@ class LossyUdpProxy:
         stats = self.stats[direction]
         if fate == DROP:
             stats.dropped += 1
-        elif fate == HOLD:
+            return
+        release_at = now
+        if fate == HOLD:
             stats.held += 1
-            self._queue_behind_stall(_Held(self.model.stall_end(now), direction, data, send))
-        elif self._held:
-            self._queue_behind_stall(_Held(now, direction, data, send))  # never overtake held datagrams
-        else:
+            release_at = self.model.stall_end(now)
+        if self.bandwidth is not None:
+            carried_at = self.bandwidth.admit(direction, len(data), release_at)
+            if carried_at is None:
+                stats.overflowed += 1
+                return
+            release_at = carried_at
+        queue = self._held[direction]
+        if release_at <= now and not queue:  # nothing to wait for, nothing to overtake
             stats.forwarded += 1
             send(data)
+            return
+        queue.append(_Held(release_at, data, send))
+        task = self._release_tasks.get(direction)
+        if task is None or task.done():
+            self._release_tasks[direction] = self._loop.create_task(self._release(direction))
 
-    def _queue_behind_stall(self, held: _Held) -> None:
-        self._held.append(held)
-        if self._release_task is None or self._release_task.done():
-            self._release_task = self._loop.create_task(self._release_held())
-
-    async def _release_held(self) -> None:
-        while self._held:
-            await asyncio.sleep(max(0.0, self._held[0].release_at - self._loop.time()))
+    async def _release(self, direction: str) -> None:
+        queue = self._held[direction]
+        while queue:
+            await asyncio.sleep(max(0.0, queue[0].release_at - self._loop.time()))
             now = self._loop.time()
-            while self._held and self._held[0].release_at <= now:  # FIFO: order is kept
-                held = self._held.pop(0)
-                self.stats[held.direction].forwarded += 1
+            while queue and queue[0].release_at <= now:
+                held = queue.popleft()
+                self.stats[direction].forwarded += 1
                 held.send(held.data)
 
 
@@ -179,10 +211,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--target", type=int, required=True, help="UDP port of the listening side")
     parser.add_argument("--drop", type=float, default=0.1, help="fraction of datagrams dropped each way")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--baud", type=int, default=None, help="emulate a serial radio of this rate each way")
     args = parser.parse_args(argv)
 
     async def serve() -> None:
-        async with LossyUdpProxy(args.target, listen_port=args.listen, drop_rate=args.drop, seed=args.seed):
+        async with LossyUdpProxy(args.target, listen_port=args.listen, drop_rate=args.drop, seed=args.seed,
+                                 baud=args.baud):
             await asyncio.Event().wait()
 
     try:

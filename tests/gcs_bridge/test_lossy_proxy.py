@@ -3,7 +3,7 @@ import asyncio
 
 import pytest
 
-from gcs_bridge.lossy_proxy import DOWN, DROP, FORWARD, HOLD, UP, LossModel, LossyUdpProxy
+from gcs_bridge.lossy_proxy import DOWN, DROP, FORWARD, HOLD, UP, BandwidthModel, LossModel, LossyUdpProxy
 
 from conftest import recv_type, until
 
@@ -92,3 +92,27 @@ async def test_link_sequence_gaps_equal_what_the_proxy_dropped(pymavlink_peers):
             last = link.drain()[-1].message
             invisible_tail = 100 - int(last.depth)
             assert stats.sequence_gaps == proxy.stats[UP].dropped - invisible_tail
+
+
+def test_bandwidth_model_serialises_like_a_57600_baud_radio():
+    radio = BandwidthModel(57600, max_queue_s=0.01)
+    per_frame = 24 * 10 / 57600
+    assert radio.admit(UP, 24, 0.0) == pytest.approx(per_frame)
+    assert radio.admit(UP, 24, 0.0) == pytest.approx(2 * per_frame)
+    assert radio.admit(UP, 24, 0.0) == pytest.approx(3 * per_frame)
+    assert radio.admit(UP, 24, 0.0) is None              # 12.5 ms already queued > 10 ms
+    assert radio.admit(DOWN, 24, 0.0) == pytest.approx(per_frame)  # the other direction is free
+    assert radio.admit(UP, 24, 1.0) == pytest.approx(1.0 + per_frame)  # idle again later
+
+
+async def test_bandwidth_limited_proxy_delivers_in_order_or_counts_overflow(pymavlink_peers):
+    vehicle = pymavlink_peers("udpin:127.0.0.1:0", source_system=1)
+    async with LossyUdpProxy(vehicle.port.getsockname()[1], drop_rate=0.0, baud=57600,
+                             max_queue_s=0.05) as proxy:
+        gcs = pymavlink_peers(f"udpout:127.0.0.1:{proxy.port}", source_system=255)
+        for i in range(60):  # 60 x 24 B = 250 ms of radio time, far more than the 50 ms queue
+            gcs.mav.dst800_send(0.0, 0.0, float(i))
+        await until(lambda: proxy.stats[UP].forwarded + proxy.stats[UP].overflowed == 60)
+        depths = await collect_depths(vehicle, proxy.stats[UP].forwarded)
+        assert len(depths) == proxy.stats[UP].forwarded and depths == sorted(depths) and depths[0] == 0
+        assert proxy.stats[UP].overflowed > 0
