@@ -49,7 +49,7 @@ class GnssReceiver:
         self.rng = rng
         self.set_noise(noise_m, noise_tau_s)
         steps = round(latency_s / dt)
-        self._history: deque[tuple[float, float, float, float]] = deque(maxlen=steps + 1)
+        self._history: deque[tuple[float, ...]] = deque(maxlen=steps + 1)
         self.offset_north_m = 0.0   # injected jump
         self.offset_east_m = 0.0
         self.force_zero = False
@@ -63,19 +63,20 @@ class GnssReceiver:
 
     def record(self, north_m: float, east_m: float, heading_rad: float, ground_north_mps: float,
                ground_east_mps: float, yaw_rate_rps: float) -> None:
-        """Called every plant step with the centre-of-rotation truth."""
-        on, oe = antenna_offset(heading_rad, self.forward_m, self.right_m)
-        vn, ve = antenna_velocity(ground_north_mps, ground_east_mps, yaw_rate_rps, on, oe)
-        self._history.append((north_m + on, east_m + oe, vn, ve))
+        """Called every plant step with the centre-of-rotation truth (the antenna is worked out when a
+        solution needs it)."""
+        self._history.append((north_m, east_m, heading_rad, ground_north_mps, ground_east_mps, yaw_rate_rps))
 
     def fix(self, t: float) -> GnssFix:
         """The solution the receiver outputs at time t (called at its 4 Hz data epochs)."""
-        north, east, vn, ve = self._history[0]
+        north, east, heading, ground_n, ground_e, yaw_rate = self._history[0]
+        on, oe = antenna_offset(heading, self.forward_m, self.right_m)
+        vn, ve = antenna_velocity(ground_n, ground_e, yaw_rate, on, oe)
         if self._noise_drive:
             self._noise_n = self._noise_decay * self._noise_n + self._noise_drive * self.rng.gauss(0.0, 1.0)
             self._noise_e = self._noise_decay * self._noise_e + self._noise_drive * self.rng.gauss(0.0, 1.0)
         if self.no_fix or t < self.startup_s / 2.0:
             return GnssFix(None, math.nan, math.nan, math.nan, math.nan, math.nan, math.nan, 0)
         mode, hdop, vdop, satellites = (GNSS_MODE_2D, 2.5, 99.99, 3) if t < self.startup_s else (GNSS_MODE_3D, 0.9, 1.4, 9)
-        return GnssFix(mode, north + self._noise_n + self.offset_north_m, east + self._noise_e + self.offset_east_m,
+        return GnssFix(mode, north + on + self._noise_n + self.offset_north_m, east + oe + self._noise_e + self.offset_east_m,
                        math.atan2(ve, vn) % math.tau, math.hypot(vn, ve), hdop, vdop, satellites)

@@ -89,14 +89,13 @@ class RudderNode:
             return "disabled"
         return "driving" if self.actuator.driving else "idle"
 
-    def _target(self) -> float:
+    def _calibration_target(self) -> float:
+        """Past the limit switch while sweeping (the actuator stops on it), then the centre."""
         if self.calibration is Calibration.TO_PORT:
             return 2.0 * RUDDER_LIMIT_RAD
         if self.calibration is Calibration.TO_STARBOARD:
             return -2.0 * RUDDER_LIMIT_RAD
-        if self.calibration is Calibration.TO_CENTRE:
-            return 0.0
-        return self.latest_order_rad if self.calibrated else self.actuator.angle_rad
+        return 0.0
 
     def _restart_stall_check(self) -> None:
         self._stall_timer = 0.0
@@ -104,13 +103,16 @@ class RudderNode:
 
     def step(self, dt: float) -> None:
         actuator = self.actuator
-        if self.driving_allowed:
-            sweeping = self.calibration in (Calibration.TO_PORT, Calibration.TO_STARBOARD)
-            actuator.set_order(self._target(), to_limit_switch=sweeping)
-        else:
+        if not self.driving_allowed:
             actuator.set_order(actuator.angle_rad)
+        elif self.calibration is not Calibration.NONE:
+            sweeping = self.calibration is not Calibration.TO_CENTRE
+            actuator.set_order(self._calibration_target(), to_limit_switch=sweeping)
+        elif self.calibrated:
+            actuator.order_rad = self.latest_order_rad          # already clamped by on_angle_order
         actuator.step()
-        self._advance_calibration()
+        if self.calibration is not Calibration.NONE:
+            self._advance_calibration()
         self._check_stall(dt)
 
     def _advance_calibration(self) -> None:
@@ -129,8 +131,11 @@ class RudderNode:
     def _check_stall(self, dt: float) -> None:
         a = self.actuator
         error = a.delayed_order_rad - a.angle_rad
-        if not self.driving_allowed or abs(error) <= BANG_BANG_THRESHOLD_RAD:
-            self._restart_stall_check()
+        if abs(error) <= BANG_BANG_THRESHOLD_RAD or not self.driving_allowed:
+            if self._stall_timer:
+                self._restart_stall_check()
+            else:
+                self._stall_reference = a.angle_rad
             return
         self._stall_timer += dt
         if self._stall_timer + 1e-9 >= STALL_CHECK_S:
