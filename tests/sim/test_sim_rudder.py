@@ -105,3 +105,19 @@ def test_rudder_power_state_follows_the_driver_modes():
     assert run.plant.rudder_node.power_state == "idle"
     run.run_for(0.5, rudder_order(0.2) + throttle_command(0))
     assert run.plant.rudder_node.power_state == "driving"
+
+
+def test_order_on_the_bus_moves_the_blade_after_0_08_s_at_25_78_deg_per_s():
+    run = Run(Plant(PlantConfig(rudder_calibrated=True)))
+    run.run_for(1.0)
+    angles = []
+    run.step(rudder_order(math.radians(-30)))
+    angles.append(run.plant.truth.rudder_angle_rad)
+    for _ in range(150):
+        run.step()
+        angles.append(run.plant.truth.rudder_angle_rad)
+    first_move = next(i for i, a in enumerate(angles) if a != 0.0)
+    assert first_move == 8                                     # 0.08 s after the order arrived
+    assert math.degrees(angles[first_move + 99]) == pytest.approx(-25.78)
+    reported = run.last("PGN127245").fields["position"]
+    assert reported == pytest.approx(math.radians(-30), abs=1e-4)
