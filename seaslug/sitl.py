@@ -29,6 +29,10 @@ def _own_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="seaslug sitl", add_help=False)
     parser.add_argument("--config", help="TOML configuration file for the autopilot (see seaslug/default_config.toml)")
     parser.add_argument("--autopilot-log-level", default="INFO", choices=["DEBUG", "INFO", "WARNING", "ERROR"])
+    parser.add_argument("--uncalibrated-rudder", action="store_true",
+                        help="start the plant's rudder uncalibrated, as on the boat: it moves only after a "
+                             "calibration (joystick button 9, or PREFLIGHT_CALIBRATION param7=1). "
+                             "By default SITL starts with the rudder calibrated, ready to drive")
     return parser
 
 
@@ -104,6 +108,8 @@ def run(args: argparse.Namespace) -> int:
     autopilot = [*seaslug, "autopilot", "--can-interface", "socketcand", "--log-level", own.autopilot_log_level]
     if own.config:
         autopilot += ["--config", own.config]
+    if not own.uncalibrated_rudder and "--rudder-calibrated" not in plant_args:
+        plant_args = ["--rudder-calibrated", *plant_args]
     supervisor.start("plant", [*seaslug, "sim", *bus, *plant_args])
     supervisor.start("autopilot", autopilot)
     endpoints = ", ".join(cfg.section("mavlink")["endpoints"])

@@ -59,7 +59,7 @@ def test_qgc_port_sees_a_boat_that_manual_control_drives(tmp_path):
                     first_heading = msg.yaw if first_heading is None else first_heading
                     turned = abs(math.remainder(msg.yaw - first_heading, math.tau))
             assert moved > 10.0, f"boat moved only {moved:.1f} m\n" + sitl.log()
-            assert turned > math.radians(20), f"heading turned only {math.degrees(turned):.1f} deg"
+            assert turned > math.radians(20), f"heading turned only {math.degrees(turned):.1f} deg\n" + sitl.log()
         finally:
             gcs.close()
         assert sitl.stop() == 0, sitl.log()
