@@ -39,3 +39,17 @@ def test_importing_the_package_makes_mavutil_speak_mavlink2():
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=60,
                             env={"PATH": "/usr/bin:/bin", "HOME": str(Path.home())})
     assert result.stdout.split() == ["2.0", "pymavlink.dialects.v20.seaslug"]
+
+
+def test_unwritable_cache_falls_back_to_the_temp_dir(tmp_path):
+    blocker = tmp_path / "not-a-directory"
+    blocker.write_text("")
+    temp = tmp_path / "tmp"
+    temp.mkdir()
+    code = "import mavlink_dialect; print(mavlink_dialect.generated_module_dir()); mavlink_dialect.mavlink()"
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=60,
+                            env={"PATH": "/usr/bin:/bin", "HOME": str(Path.home()), "TMPDIR": str(temp),
+                                 "SEASLUG_MAVLINK_CACHE": str(blocker / "cache")})
+    module_dir = Path(result.stdout.strip())
+    assert module_dir.parent.parent == temp
+    assert (module_dir / "seaslug.py").is_file()
