@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from typing import AsyncIterator
 
 from mavsdk.asyncio import Autopilot, ComponentType, Configuration, Mavsdk, MavsdkConnectionError
+from mavsdk.asyncio.plugins.action import ActionAsync, ActionError
 from mavsdk.asyncio.plugins.mavlink_direct import MavlinkDirectAsync, MavlinkDirectError, MavlinkMessage
 from mavsdk.asyncio.plugins.mission_raw import MissionItem, MissionRawAsync, MissionRawError, MissionRawResult
 from mavsdk.asyncio.plugins.telemetry import TelemetryAsync
@@ -115,6 +116,7 @@ class Boat:
         self.mission_raw = MissionRawAsync(self.system)
         self.telemetry = TelemetryAsync(self.system)
         self.direct = MavlinkDirectAsync(self.system)
+        self.action = ActionAsync(self.system)
 
     @property
     def home_first(self) -> bool:
@@ -157,8 +159,14 @@ class Boat:
         except MissionRawError as exc:
             raise _mission_raw_error("clearing the mission", exc) from None
 
-    async def start(self) -> None:
-        """MAV_CMD_MISSION_START from the first item: the boat switches to Auto and follows it."""
+    async def start(self, arm: bool = True) -> None:
+        """Arm the actuators (unless `arm` is False), then MAV_CMD_MISSION_START from the first item:
+        the boat switches to Auto and follows the mission."""
+        if arm:
+            try:
+                await self.action.arm()
+            except ActionError as exc:
+                raise VehicleError(f"the boat refused to enable its actuators (arm): {exc.result.name}") from None
         system_id = await self.system.get_system_id()
         fields = {
             "target_system": system_id, "target_component": 1, "command": MAV_CMD_MISSION_START, "confirmation": 0,

@@ -42,13 +42,18 @@ class WatchStatus:
     crosstrack_m: float
     distance_to_go_m: float
     eta_s: float
-    battery_percent: dict[int, float]
+    battery_percent: dict[int, float]  # per BATTERY_STATUS id, where the boat knows the charge
+    battery_voltage_v: dict[int, float]
     in_auto: bool
     outcome: Outcome
     reason: str = ""
 
     def line(self) -> str:
-        battery = " ".join(f"bank{k} {v:.0f}%" for k, v in sorted(self.battery_percent.items())) or "battery ?"
+        banks = sorted(set(self.battery_percent) | set(self.battery_voltage_v))
+        battery = " ".join(
+            f"bank{k} {self.battery_percent[k]:.0f}%" if k in self.battery_percent else f"bank{k} {self.battery_voltage_v[k]:.2f} V"
+            for k in banks
+        ) or "battery ?"
         xtrack = "?" if math.isnan(self.crosstrack_m) else f"{self.crosstrack_m:+.1f} m"
         to_go = "?" if math.isnan(self.distance_to_go_m) else f"{self.distance_to_go_m:.0f} m"
         eta = "?" if math.isnan(self.eta_s) else f"{self.eta_s / 60.0:.1f} min"
@@ -69,6 +74,7 @@ class MissionWatch:
     _wp_dist: float = field(default=math.nan, init=False)
     _groundspeed: float = field(default=math.nan, init=False)
     _batteries: dict[int, float] = field(default_factory=dict, init=False)
+    _voltages: dict[int, float] = field(default_factory=dict, init=False)
     _in_auto: bool = field(default=False, init=False)
     _seen_auto: bool = field(default=False, init=False)
     _left_auto_at: float | None = field(default=None, init=False)
@@ -125,9 +131,12 @@ class MissionWatch:
     def nav_output(self, t: float, crosstrack_m: float, wp_dist_m: float) -> None:
         self._crosstrack, self._wp_dist = float(crosstrack_m), float(wp_dist_m)
 
-    def battery(self, t: float, bank_id: int, remaining_percent: float) -> None:
+    def battery(self, t: float, bank_id: int, remaining_percent: float, voltage_v: float = math.nan) -> None:
+        """Out-of-range values (unknown charge is -1 or NaN) are left out rather than shown."""
         if math.isfinite(remaining_percent) and 0.0 <= remaining_percent <= 100.0:
             self._batteries[bank_id] = remaining_percent
+        if math.isfinite(voltage_v) and voltage_v > 0.0:
+            self._voltages[bank_id] = voltage_v
 
     def groundspeed(self, t: float, speed_mps: float) -> None:
         self._groundspeed = speed_mps
@@ -168,6 +177,7 @@ class MissionWatch:
         return WatchStatus(
             current=number, total=self.total, crosstrack_m=self._crosstrack, distance_to_go_m=to_go,
             eta_s=to_go / speed if math.isfinite(to_go) else math.nan, battery_percent=dict(self._batteries),
+            battery_voltage_v=dict(self._voltages),
             in_auto=self._in_auto, outcome=outcome, reason=reason,
         )
 
@@ -185,7 +195,7 @@ async def follow(boat, watch: MissionWatch, on_status: Callable[[WatchStatus], N
 
     async def batteries() -> None:
         async for battery in boat.telemetry.subscribe_battery():
-            watch.battery(now(), battery.id, battery.remaining_percent)
+            watch.battery(now(), battery.id, battery.remaining_percent, battery.voltage_v)
 
     async def speeds() -> None:
         async for velocity in boat.telemetry.subscribe_velocity_ned():

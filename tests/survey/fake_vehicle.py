@@ -40,6 +40,7 @@ class FakeBoat:
         self.stored: list = []  # MISSION_ITEM_INT messages, MAVLink numbering (home first if ardupilot)
         self.received: list[str] = []
         self.mode = ROVER_HOLD
+        self.armed = False
         self.state = m.MAV_STATE_STANDBY
         self.silent = False
         self._upload: list | None = None
@@ -67,7 +68,8 @@ class FakeBoat:
     def _send_periodic(self) -> None:
         self.conn.mav.heartbeat_send(m.MAV_TYPE_SURFACE_BOAT,
                                      m.MAV_AUTOPILOT_ARDUPILOTMEGA if self.ardupilot else m.MAV_AUTOPILOT_GENERIC,
-                                     m.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | (m.MAV_MODE_FLAG_AUTO_ENABLED if self.mode == ROVER_AUTO else 0),
+                                     m.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | (m.MAV_MODE_FLAG_AUTO_ENABLED if self.mode == ROVER_AUTO else 0)
+                                     | (m.MAV_MODE_FLAG_SAFETY_ARMED if self.armed else 0),
                                      self.mode, self.state)
         self.conn.mav.global_position_int_send(0, int(self.lat * 1e7), int(self.lon * 1e7), 0, 0, 0, 0, 0, 9000)
         for bank, remaining in ((0, 97), (1, 88)):
@@ -109,8 +111,12 @@ class FakeBoat:
         if msg.command == m.MAV_CMD_REQUEST_MESSAGE and int(msg.param1) == m.MAVLINK_MSG_ID_AUTOPILOT_VERSION:
             self.conn.mav.autopilot_version_send(m.MAV_PROTOCOL_CAPABILITY_MISSION_INT | m.MAV_PROTOCOL_CAPABILITY_MAVLINK2,
                                                  0, 0, 0, 0, [0] * 8, [0] * 8, [0] * 8, 0, 0, 0)
+        elif msg.command == m.MAV_CMD_COMPONENT_ARM_DISARM:
+            self.armed = msg.param1 == 1.0
         elif msg.command == m.MAV_CMD_MISSION_START:
-            if self.mission_items:
+            if not self.armed:
+                result = m.MAV_RESULT_TEMPORARILY_REJECTED
+            elif self.mission_items:
                 self.mode, self.state = ROVER_AUTO, m.MAV_STATE_ACTIVE
                 self._running_since, self._reached = time.monotonic(), -1
             else:

@@ -78,10 +78,13 @@ async def test_a_mission_too_big_for_the_boat_is_refused_and_the_old_one_kept():
 async def test_clear_and_start(fake):
     async with connect(url(fake.port), timeout_s=5) as boat:
         await boat.upload(thesis_mission("bowtie"))
+        with pytest.raises(VehicleError, match="refused to start the mission: MISSION_START TEMPORARILY_REJECTED"):
+            await boat.start(arm=False)  # the fake, like the SeaSlug, starts only with actuators enabled
         await boat.clear()
         assert await boat.download() == mission_from_positions([]) and fake.mission_items == []
         with pytest.raises(VehicleError, match="refused to start the mission: MISSION_START DENIED"):
             await boat.start()
+        assert fake.armed
         await boat.upload(thesis_mission("bowtie"))
         await boat.start()
         assert fake.mode == 10  # Rover AUTO

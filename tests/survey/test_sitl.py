@@ -51,13 +51,13 @@ async def test_watch_a_short_relative_mission_to_completion_against_sitl(sitl):
     mission = mission_from_offsets([(18.0, 0.0)], "dash")  # 18 m dead ahead of the SITL start heading (north)
     async with connect(sitl, timeout_s=20) as boat:
         await boat.upload(mission, verify=True)
-        deadline = time.monotonic() + 10.0
-        while True:  # Auto is refused until the estimator has a GPS fix
+        deadline = time.monotonic() + 30.0
+        while True:  # Auto is refused (TEMPORARILY_REJECTED) until the estimator has a GPS fix
             try:
                 await boat.start()
                 break
-            except VehicleError:
-                if time.monotonic() > deadline:
+            except VehicleError as exc:
+                if "TEMPORARILY_REJECTED" not in str(exc) or time.monotonic() > deadline:
                     raise
                 await asyncio.sleep(0.5)
         seen = []
@@ -65,3 +65,4 @@ async def test_watch_a_short_relative_mission_to_completion_against_sitl(sitl):
     assert final.outcome is Outcome.COMPLETE, final.reason
     assert final.current == 1 and final.total == 1
     assert any(s.distance_to_go_m > 3.0 for s in seen)
+    assert final.battery_voltage_v  # BATTERY_STATUS of the power node's banks
