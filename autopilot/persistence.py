@@ -143,17 +143,17 @@ class MissionKeeper:
     def after_step(self, t: float) -> str:
         """Save if the mission or its current waypoint changed; returns why a save failed ("" = fine).
 
-        Between missions (current -1) the last waypoint steered to stays the one to resume from."""
+        Between missions (current -1) the last waypoint steered to stays the one to resume from. A
+        failed save is reported once and retried at the next change, not at every step."""
         items = self.core.mission.items()
         current = self.core.snapshot().mission_current
         saved_items, saved_current = self._saved if self._saved is not None else (None, -1)
-        if _same_mission(items, saved_items):
-            if current < 0 or current == saved_current:
-                self._saved = (items, saved_current)  # an equal mission re-uploaded: nothing to write
-                return ""
+        if _same_mission(items, saved_items) and (current < 0 or current == saved_current):
+            self._saved = (items, saved_current)  # an equal mission re-uploaded: nothing to write
+            return ""
         result = self.storage.save(items, current)
+        self._saved = (items, current)
         if not result.accepted:
             self.save_failures += 1
             return result.reason
-        self._saved = (items, current)
         return ""

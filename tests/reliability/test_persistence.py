@@ -165,3 +165,15 @@ def test_restart_after_auto_comes_up_in_manual_disarmed_and_resumes_only_when_as
     assert restarted.request_mode(lockstep.t, Mode.AUTO).accepted
     lockstep.run_for(1.0)
     assert restarted.snapshot().mission_current == 2  # resumes at the saved waypoint
+
+
+def test_failed_save_is_reported_once_per_change_and_counted(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    core = AutopilotCore()
+    keeper = MissionKeeper(core, MissionFile(blocker / "mission.json"))
+    keeper.restore(0.0)
+    assert core.mission.replace(_items()).result.name == "ACCEPTED"
+    reasons = [keeper.after_step(0.01 * i) for i in range(1, 4)]
+    assert reasons[0].startswith("cannot save the mission") and reasons[1:] == ["", ""]
+    assert keeper.save_failures == 1
