@@ -24,6 +24,7 @@ from .context import SEVERITY_WARNING, Outgoing, ServiceContext
 REQUEST_TIMEOUT_S = 1.5      # waiting for a MISSION_COUNT answer / ack
 ITEM_TIMEOUT_S = 0.25        # waiting for a requested item
 MAX_RETRIES = 5
+INT32_MAX = 2**31 - 1
 
 MAV_CMD_NAV_WAYPOINT = 16
 GUIDED_GOTO = 2   # MISSION_ITEM.current value ArduPilot uses for "go to this point now"
@@ -41,14 +42,23 @@ def _from_wire(value: float, frame: int, is_int: bool) -> float:
     return float(value)
 
 
-def _to_wire(value: float, frame: int) -> int:
-    if not math.isfinite(value):
-        return 0
+def _fits_int_message(value: float, frame: int) -> bool:
+    """NaN is left for the store to refuse; finite values must fit MISSION_ITEM_INT's int32 x/y."""
+    return not math.isfinite(value) or abs(_scaled(value, frame)) <= INT32_MAX
+
+
+def _scaled(value: float, frame: int) -> float:
     if frame in GLOBAL_FRAMES:
-        return round(value * 1e7)
+        return value * 1e7
     if frame in LOCAL_FRAMES:
-        return round(value * 1e4)
-    return round(value)
+        return value * 1e4
+    return value
+
+
+def _to_wire(value: float, frame: int) -> int:
+    if not math.isfinite(value) or abs(_scaled(value, frame)) > INT32_MAX:
+        return 0   # only unused fields of DO items can hold such values (the store validates positions)
+    return round(_scaled(value, frame))
 
 
 @dataclass
@@ -171,6 +181,14 @@ class MissionService:
             # Out of sequence is recoverable: ask again for the one we need.
             return [self._request(upload, t)] if msg.seq > expected else []
         upload.retries = 0
+        m = self.ctx.mavlink
+        for value, code, axis in ((msg.x, m.MAV_MISSION_INVALID_PARAM5_X, "x"), (msg.y, m.MAV_MISSION_INVALID_PARAM6_Y, "y")):
+            if not is_int and not _fits_int_message(value, msg.frame):
+                # Legacy float items must still download as MISSION_ITEM_INT (int32 fields).
+                self._upload = None
+                return [self._ack(partner, peer, code, mission_type),
+                        *self.ctx.statustext(f"Mission refused: item {msg.seq} {axis} {value:g} cannot be "
+                                             f"represented in MISSION_ITEM_INT", SEVERITY_WARNING, peer)]
         upload.items.append(MissionItem(
             seq=msg.seq, frame=msg.frame, command=msg.command,
             x=_from_wire(msg.x, msg.frame, is_int), y=_from_wire(msg.y, msg.frame, is_int), z=msg.z,

@@ -77,19 +77,36 @@ DATA_STREAMS: dict[str, tuple[str, ...]] = {
 }
 
 
+FLOAT32_MAX = 3.4028234e38
+
+
 def _finite(value: float, default: float = 0.0) -> float:
-    return value if math.isfinite(value) else default
+    """A float field that must hold a number: `default` when unknown or not representable as float32."""
+    return value if math.isfinite(value) and abs(value) <= FLOAT32_MAX else default
+
+
+def _f32(value: float) -> float:
+    """A float field where NaN means unknown: NaN also for values float32 cannot hold."""
+    return value if abs(value) <= FLOAT32_MAX else math.nan
+
+
+def _int16(value: float, unknown: int) -> int:
+    return round(value) if math.isfinite(value) and abs(value) < INT16_UNKNOWN else unknown
 
 
 def _deg_e7(value: float, limit: float) -> int:
     return round(value * 1e7) if math.isfinite(value) and abs(value) <= limit else 0
 
 
+def _valid_position(lat: float, lon: float) -> bool:
+    return math.isfinite(lat) and math.isfinite(lon) and abs(lat) <= 90 and abs(lon) <= 180
+
+
 def _cdeg(angle_rad: float) -> int:
     """0..35999 centidegrees, UINT16_MAX when unknown."""
     if not math.isfinite(angle_rad):
         return UINT16_UNKNOWN
-    return round(math.degrees(angle_rad) * 100) % 36000
+    return round(math.degrees(math.remainder(angle_rad, math.tau)) * 100) % 36000
 
 
 def _wrap_pi(angle: float) -> float:
@@ -203,7 +220,7 @@ class TelemetryService:
             health |= m.MAV_SYS_STATUS_AHRS
         bank = snap.batteries[0] if snap.batteries else None
         voltage = _milli(bank.voltage_v) if bank else UINT16_UNKNOWN
-        current = round(bank.current_a * 100) if bank and math.isfinite(bank.current_a) else -1
+        current = _int16(bank.current_a * 100, -1) if bank else -1
         remaining = self._percent(bank.remaining_fraction) if bank else -1
         return [self.ctx.mav.sys_status_encode(present, enabled, health, 0, voltage, current, remaining,
                                                0, 0, 0, 0, 0, 0)]
@@ -221,12 +238,12 @@ class TelemetryService:
             hdop, UINT16_UNKNOWN, vel, _cdeg(snap.course_rad), min(max(snap.satellites, 0), 254))]
 
     def _global_position_int(self, snap: VehicleSnapshot) -> list[Any]:
-        if not snap.position_fix:
+        if not (snap.position_fix and _valid_position(snap.lat_deg, snap.lon_deg)):
             return []  # lat/lon 0,0 would put the boat off Nigeria; say nothing until there is a fix
         speed, course = _finite(snap.ground_speed_mps), _finite(snap.course_rad)
         return [self.ctx.mav.global_position_int_encode(
             round(snap.t * 1000), units.lat_to_e7(snap.lat_deg), units.lon_to_e7(snap.lon_deg), 0, 0,
-            round(speed * math.cos(course) * 100), round(speed * math.sin(course) * 100), 0,
+            _int16(speed * math.cos(course) * 100, 0), _int16(speed * math.sin(course) * 100, 0), 0,
             _cdeg(snap.heading_rad))]
 
     def _attitude(self, snap: VehicleSnapshot) -> list[Any]:
@@ -271,7 +288,7 @@ class TelemetryService:
                                                    1 if snap.mode is Mode.AUTO else 0)
 
     def _home_position(self, snap: VehicleSnapshot) -> list[Any]:
-        if snap.home is None:
+        if snap.home is None or not _valid_position(*snap.home):
             return []
         lat, lon = snap.home
         return [self.ctx.mav.home_position_encode(units.lat_to_e7(lat), units.lon_to_e7(lon), 0, 0.0, 0.0, 0.0,
@@ -282,7 +299,7 @@ class TelemetryService:
         out = []
         for i, bank in enumerate(snap.batteries):
             function = m.MAV_BATTERY_FUNCTION_PROPULSION if bank.name == "actuators" else m.MAV_BATTERY_FUNCTION_AVIONICS
-            current = round(bank.current_a * 100) if math.isfinite(bank.current_a) else -1
+            current = _int16(bank.current_a * 100, -1)
             out.append(self.ctx.mav.battery_status_encode(
                 i, function, m.MAV_BATTERY_TYPE_UNKNOWN, INT16_UNKNOWN,
                 [_milli(bank.voltage_v)] + [UINT16_UNKNOWN] * 9, current, -1, -1,
@@ -310,23 +327,24 @@ class TelemetryService:
         return [self.ctx.mav.main_power_encode(*vi(electronics), *vi(actuators), UINT16_UNKNOWN, UINT16_UNKNOWN)]
 
     def _wso100(self, snap: VehicleSnapshot) -> list[Any]:
-        return [self.ctx.mav.wso100_encode(snap.wind_speed_mps, snap.wind_direction_rad, math.nan, math.nan, math.nan)]
+        return [self.ctx.mav.wso100_encode(_f32(snap.wind_speed_mps), _f32(snap.wind_direction_rad),
+                                           math.nan, math.nan, math.nan)]
 
     def _dst800(self, snap: VehicleSnapshot) -> list[Any]:
-        return [self.ctx.mav.dst800_encode(snap.water_speed_mps, snap.water_temp_c, snap.water_depth_m)]
+        return [self.ctx.mav.dst800_encode(_f32(snap.water_speed_mps), _f32(snap.water_temp_c), _f32(snap.water_depth_m))]
 
     def _basic_state2(self, snap: VehicleSnapshot) -> list[Any]:
         """Each source's command is the muxed one while that source is in force, NaN/0 otherwise."""
-        rudder_mrad = snap.rudder_command_rad * 1000
+        rudder_mrad = _f32(snap.rudder_command_rad * 1000)
         throttle = round(max(-1.0, min(1.0, _finite(snap.throttle_command))) * 1023)
         auto = snap.mode in (Mode.AUTO, Mode.RETURN) and not snap.rc_override
         primary = snap.mode is Mode.MANUAL and not snap.rc_override
         secondary = snap.rc_override
         north, east = snap.aim_point_ne
-        l2 = ((north - snap.north_m) * 1000, (east - snap.east_m) * 1000)
-        rpm = round(snap.prop_rpm) if math.isfinite(snap.prop_rpm) and abs(snap.prop_rpm) < INT16_UNKNOWN else 0
+        l2 = (_f32((north - snap.north_m) * 1000), _f32((east - snap.east_m) * 1000))
+        rpm = _int16(snap.prop_rpm, 0)
         return [self.ctx.mav.basic_state2_encode(
             rudder_mrad if auto else math.nan, rudder_mrad if primary else math.nan,
-            rudder_mrad if secondary else math.nan, rudder_mrad, snap.rudder_angle_rad,
+            rudder_mrad if secondary else math.nan, rudder_mrad, _f32(snap.rudder_angle_rad),
             throttle if auto else 0, throttle if primary else 0, throttle if secondary else 0, throttle,
-            rpm, snap.lateral_accel_cmd, *l2)]
+            rpm, _f32(snap.lateral_accel_cmd), *l2)]

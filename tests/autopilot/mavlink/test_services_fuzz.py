@@ -56,7 +56,11 @@ def test_mission_items_with_any_fields_get_a_mission_ack(frame, command, current
     assert len(acks) == 1
     if acks[0].type == mavlink.MAV_MISSION_ACCEPTED and core.mission.items():
         stored = core.mission.items()[0]
-        assert stored.command == command and (math.isfinite(stored.x) or frame not in (0, 3, 5, 6))
+        assert stored.command == command
+        if command == 16 and frame in (0, 3, 5, 6):
+            assert math.isfinite(stored.x) and abs(stored.x) <= 90   # a waypoint is never stored unusable
+        h.send(h.gcs.mav.mission_request_int_encode(1, 1, 0, 0))
+        assert h.gcs.received("MISSION_ITEM_INT")                    # and it downloads again
 
 
 @settings(max_examples=60, deadline=None)
@@ -83,3 +87,25 @@ def test_manual_control_with_any_axes_never_passes_out_of_range_input(axes, butt
     h.run(0.05)
     for _t, rudder, throttle in core.called("set_manual_input"):
         assert -1.0 <= rudder <= 1.0 and -1.0 <= throttle <= 1.0
+
+
+SNAPSHOT_FLOATS = ["lat_deg", "lon_deg", "north_m", "east_m", "hdop", "heading_rad", "roll_rad", "pitch_rad",
+                   "yaw_rate_rps", "course_rad", "ground_speed_mps", "water_speed_mps", "rudder_angle_rad",
+                   "rudder_command_rad", "throttle_command", "prop_rpm", "crosstrack_m", "distance_to_waypoint_m",
+                   "target_bearing_rad", "lateral_accel_cmd", "speed_setpoint_mps", "wind_speed_mps",
+                   "wind_direction_rad", "water_depth_m", "water_temp_c"]
+wild = st.floats(allow_nan=True, allow_infinity=True)
+
+
+@settings(max_examples=60, deadline=None)
+@given(values=st.fixed_dictionaries({name: wild for name in SNAPSHOT_FLOATS}), fix=st.booleans(),
+       satellites=st.integers(-5, 1000), home=st.tuples(wild, wild), aim=st.tuples(wild, wild))
+def test_every_stream_packs_whatever_the_snapshot_holds(values, fix, satellites, home, aim):
+    core = FakeCore()
+    core.update(**values, position_fix=fix, satellites=satellites, home=home, aim_point_ne=aim, mode=Mode.AUTO)
+    services = MavlinkServices(core, telemetry="full")
+    packer = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
+    snap = core.snapshot()
+    for name in services.telemetry.builders:
+        for msg in services.telemetry.build(name, snap):
+            assert msg.pack(packer)

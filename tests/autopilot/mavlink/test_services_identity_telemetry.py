@@ -306,3 +306,14 @@ def test_request_data_stream_for_an_unknown_stream_is_refused():
     core, h = make()
     h.send(h.gcs.mav.request_data_stream_encode(1, 1, 7, 5, 1))
     assert h.gcs.texts() == ["Data stream 7 does not exist"]
+
+
+def test_impossible_snapshot_values_are_left_out_not_sent():
+    core, h = make()
+    core.update(lat_deg=math.nan, home=(123.0, 0.0), heading_rad=math.inf, hdop=math.nan, ground_speed_mps=-1.0,
+                water_speed_mps=math.nan, prop_rpm=math.nan, throttle_command=math.nan)
+    h.run(6.0)
+    assert h.gcs.received("GLOBAL_POSITION_INT") == [] and h.gcs.received("HOME_POSITION") == []
+    raw = h.gcs.received("GPS_RAW_INT")[-1]
+    assert (raw.eph, raw.vel) == (65535, 65535)
+    assert h.gcs.received("VFR_HUD")[-1].airspeed == 0.0

@@ -272,3 +272,12 @@ def test_a_download_whose_final_ack_was_lost_does_not_block_another_station():
     assert [m.seq for m in qgc.received("MISSION_ITEM_INT")] == [0, 1]
     result, _ = upload(h, plan(other, 2), station="other")
     assert result == mavlink.MAV_MISSION_ACCEPTED and len(core.mission.items()) == 2
+
+
+def test_legacy_item_that_cannot_download_as_int_is_refused():
+    core, h = make("generic")
+    h.send(h.gcs.mav.mission_count_encode(1, 1, 1, 0))
+    h.send(h.gcs.mav.mission_item_encode(1, 1, 0, mavlink.MAV_FRAME_LOCAL_NED, 16, 0, 1, 0, 0, 0, 0,
+                                         1e30, 0.0, 0.0, 0))
+    assert h.gcs.received("MISSION_ACK")[-1].type == mavlink.MAV_MISSION_INVALID_PARAM5_X
+    assert "cannot be represented" in h.gcs.texts()[-1] and core.mission.items() == ()
