@@ -53,7 +53,7 @@ class PlantConfig:
             raise ValueError(f"unknown speed curve {self.speed_curve!r}; choose one of {', '.join(SPEED_CURVES)}")
         unknown = set(self.emulate) - set(EMULATED_NODES)
         if unknown:
-            raise ValueError(f"unknown nodes {sorted(unknown)}; choose from {', '.join(EMULATED_NODES)}")
+            raise ValueError(f"emulate names unknown nodes {sorted(unknown)}; choose from {', '.join(EMULATED_NODES)}")
         numbers = {
             "start_heading_rad": self.start_heading_rad, "current_north_mps": self.current_north_mps,
             "current_east_mps": self.current_east_mps, "gps_antenna_forward_m": self.gps_antenna_forward_m,
@@ -66,6 +66,15 @@ class PlantConfig:
         for name, value in positive.items():
             if not (math.isfinite(value) and value > 0.0):
                 raise ValueError(f"{name} must be a positive number, got {value!r}")
+        if not (0.0 <= self.humidity_ratio <= 1.0):
+            raise ValueError(f"humidity_ratio must be within 0..1, got {self.humidity_ratio!r}")
+        for name, value in (("water_temperature_c", self.water_temperature_c), ("air_temperature_c", self.air_temperature_c)):
+            if not (math.isfinite(value) and -40.0 <= value <= 60.0):
+                raise ValueError(f"{name} must be within -40..60 degC, got {value!r}")
+        if not (math.isfinite(self.air_pressure_pa) and 80_000.0 <= self.air_pressure_pa <= 110_000.0):
+            raise ValueError(f"air_pressure_pa must be within 80000..110000 Pa, got {self.air_pressure_pa!r}")
+        if self.solar_w < 0.0:
+            raise ValueError(f"solar_w must not be negative, got {self.solar_w!r}")
         if not (0.0 <= self.gps_latency_s <= 10.0):
             raise ValueError(f"gps_latency_s must be within 0..10 s, got {self.gps_latency_s!r}")
         if not (0.0 <= self.gps_startup_s <= 600.0):

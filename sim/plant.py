@@ -139,6 +139,9 @@ class Plant:
         return key in self.config.emulate and not self.presence.present(key, t)
 
     def _receive(self, msg: can.Message, t: float) -> None:
+        if not isinstance(msg, can.Message):
+            self.decoder.rejected["not_a_can_message"] += 1
+            return
         owner = owner_of(msg)
         if owner is not None:
             self.presence.heard(owner, t)

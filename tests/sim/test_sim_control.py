@@ -105,3 +105,19 @@ def test_rate_schedules_are_exact_and_validated():
     for bad in (0, 101, 2.5):
         with pytest.raises(ValueError):
             RateSchedule(bad)
+
+
+@pytest.mark.parametrize("field, value", [
+    ("sea_state", "typhoon"), ("speed_curve", "cubic"), ("emulate", frozenset({"sonar"})), ("wheelbase_m", 0.0),
+    ("water_depth_m", -1.0), ("gps_latency_s", 11.0), ("start_lat_deg", 91.0), ("current_north_mps", math.nan),
+    ("humidity_ratio", 55.0), ("air_pressure_pa", 1.0), ("solar_w", -5.0), ("air_temperature_c", math.inf),
+])
+def test_impossible_plant_configs_are_refused(field, value):
+    with pytest.raises(ValueError, match=field.split("_")[0]):
+        PlantConfig(**{field: value})
+
+
+def test_things_that_are_not_frames_are_counted_and_ignored():
+    plant = Plant(PlantConfig())
+    plant.step(0.0, [None, b"\x01\x02", "frame"])
+    assert plant.rejected_frames["not_a_can_message"] == 3
