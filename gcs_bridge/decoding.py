@@ -4,6 +4,7 @@ Plain and synchronous: `MavlinkLink` feeds it whatever its endpoints read.
 """
 from __future__ import annotations
 
+import collections
 import logging
 import struct
 from dataclasses import dataclass
@@ -36,9 +37,11 @@ class PeerDecoder:
     or None to accept signed and unsigned alike.
     """
 
+    MAX_PEERS = 256  # parsers kept for the most recently heard peers; older ones are forgotten
+
     def __init__(self, signing=None) -> None:
         self.signing = signing
-        self._parsers: dict[Peer, object] = {}
+        self._parsers: collections.OrderedDict[Peer, object] = collections.OrderedDict()
         self._last_seq: dict[tuple[Peer, int, int], int] = {}
 
     def _new_parser(self):
@@ -51,9 +54,7 @@ class PeerDecoder:
     def decode(self, peer: Peer, data: bytes, stats: LinkStats, *, datagram: bool) -> list:
         """Messages completed by `data`. With `datagram`, `data` is a whole UDP datagram: a frame
         left unfinished at its end is counted bad and forgotten instead of waiting for more bytes."""
-        parser = self._parsers.get(peer)
-        if parser is None:
-            parser = self._parsers[peer] = self._new_parser()
+        parser = self._parser_for(peer)
         try:
             decoded = parser.parse_buffer(data) or []
         except (mav.MAVError, struct.error, ValueError, IndexError) as exc:
@@ -75,6 +76,17 @@ class PeerDecoder:
             stats.bad_data += 1
             self._parsers[peer] = self._new_parser()
         return messages
+
+    def _parser_for(self, peer: Peer):
+        parser = self._parsers.get(peer)
+        if parser is None:
+            parser = self._parsers[peer] = self._new_parser()
+            if len(self._parsers) > self.MAX_PEERS:
+                forgotten, _ = self._parsers.popitem(last=False)
+                self._last_seq = {key: seq for key, seq in self._last_seq.items() if key[0] != forgotten}
+        else:
+            self._parsers.move_to_end(peer)
+        return parser
 
     def _count_gap(self, peer: Peer, message, stats: LinkStats) -> None:
         if message.get_type().startswith("UNKNOWN_"):

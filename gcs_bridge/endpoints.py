@@ -150,13 +150,14 @@ class UdpOutEndpoint(_UdpEndpoint):
 
 
 class UdpInEndpoint(_UdpEndpoint):
-    """`udpin:HOST:PORT`: listen; reply to every peer heard so far."""
+    """`udpin:HOST:PORT`: listen; reply to every peer heard, up to the `max_peers` heard most recently."""
 
     scheme = "udpin"
 
-    def __init__(self, url: str, host: str, port: int) -> None:
+    def __init__(self, url: str, host: str, port: int, *, max_peers: int = 32) -> None:
         super().__init__(url, host, port)
-        self._peers: dict[tuple[str, int], None] = {}  # insertion-ordered set
+        self.max_peers = max_peers
+        self._peers: collections.OrderedDict[tuple[str, int], None] = collections.OrderedDict()  # by recency
 
     async def _open(self) -> None:
         loop = asyncio.get_running_loop()
@@ -165,7 +166,10 @@ class UdpInEndpoint(_UdpEndpoint):
         self._enlarge_receive_buffer()
 
     def _datagram(self, data: bytes, addr) -> None:
-        self._peers.setdefault(addr, None)
+        self._peers[addr] = None
+        self._peers.move_to_end(addr)
+        if len(self._peers) > self.max_peers:
+            self._peers.popitem(last=False)  # a flood of source ports must not grow without bound
         super()._datagram(data, addr)
 
     def send(self, frame: bytes, address=None) -> None:

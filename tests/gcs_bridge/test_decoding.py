@@ -76,3 +76,13 @@ def test_sequence_gaps_count_lost_messages_per_sender():
             decoder.decode(PEER_A, bytes(wire_a), stats, datagram=True)
         decoder.decode(PEER_A, bytes(wire_b), stats, datagram=True)
     assert stats.sequence_gaps == 30
+
+
+def test_parsers_are_kept_only_for_recent_peers():
+    decoder, stats = PeerDecoder(), LinkStats()
+    whole = frame(1.0)
+    decoder.decode(PEER_A, whole[:10], stats, datagram=False)  # A has a frame half received
+    for port in range(PeerDecoder.MAX_PEERS):
+        decoder.decode(Peer("udpin:127.0.0.1:14550", ("127.0.0.1", 50000 + port)), whole, stats, datagram=True)
+    assert decoder.decode(PEER_A, whole[10:], stats, datagram=False) == []  # A was forgotten
+    assert [m.depth for m in decoder.decode(PEER_A, whole, stats, datagram=False)] == [1.0]

@@ -144,3 +144,21 @@ def test_malformed_endpoint_urls_are_refused_with_a_reason(url, reason):
 
     with pytest.raises(ValueError, match=reason):
         endpoint_from_url(url)
+
+
+async def test_udpin_keeps_only_the_most_recent_peers():
+    from gcs_bridge.endpoints import UdpInEndpoint
+
+    endpoint = UdpInEndpoint("udpin:127.0.0.1:0", "127.0.0.1", 0, max_peers=2)
+    async with MavlinkLink([endpoint]) as link:
+        sockets = [socket.socket(socket.AF_INET, socket.SOCK_DGRAM) for _ in range(3)]
+        try:
+            for sock in sockets:
+                sock.bind(("127.0.0.1", 0))
+                sock.sendto(b"x", ("127.0.0.1", endpoint.local_address[1]))
+                await until(lambda: endpoint.peers() and endpoint.peers()[-1] == sock.getsockname())
+            assert endpoint.peers() == [sockets[1].getsockname(), sockets[2].getsockname()]
+        finally:
+            for sock in sockets:
+                sock.close()
+        assert link.stats[endpoint.url].bad_data == 3
