@@ -119,7 +119,7 @@ class MissionService:
                       for i, item in enumerate(stored))
         if self._offset:
             home = self.ctx.core.snapshot().home or (0.0, 0.0)
-            items = (MissionItem(seq=0, frame=0, command=MAV_CMD_NAV_WAYPOINT, x=home[0], y=home[1]),) + items
+            items = (MissionItem(seq=0, frame=3, command=MAV_CMD_NAV_WAYPOINT, x=home[0], y=home[1]),) + items
         return items
 
     def _item_message(self, partner: tuple[int, int], item: MissionItem, mission_type: int) -> Any:
@@ -156,8 +156,9 @@ class MissionService:
             return [self._ack(partner, peer, m.MAV_MISSION_NO_SPACE, mission_type),
                     *self.ctx.statustext(f"Mission refused: {stored_count} items, room for {capacity}",
                                          SEVERITY_WARNING, peer)]
-        if stored_count <= 0:
-            return self._finish(partner, peer, mission_type, self.ctx.core.mission.clear(), msg.count - 1)
+        if msg.count == 0:
+            return self._finish(partner, peer, mission_type, self.ctx.core.mission.clear(), -1)
+        # A home-only plan (rover count 1) is still transferred: ground stations expect the request.
         self._upload = _Upload(partner, peer, mission_type, msg.count)
         return [self._request(self._upload, t)]
 

@@ -196,6 +196,7 @@ def test_clear_and_empty_upload():
     h.send(h.gcs.mav.mission_clear_all_encode(1, 1, 0))
     assert h.gcs.received("MISSION_ACK")[0].type == mavlink.MAV_MISSION_ACCEPTED and core.mission.items() == ()
     core.load_waypoints(3)
+    h.gcs.take()
     result, _ = upload(h, plan(h.gcs, 0))          # QGC's empty plan: home only
     assert result == mavlink.MAV_MISSION_ACCEPTED and core.mission.items() == ()
 
@@ -281,3 +282,12 @@ def test_legacy_item_that_cannot_download_as_int_is_refused():
                                          1e30, 0.0, 0.0, 0))
     assert h.gcs.received("MISSION_ACK")[-1].type == mavlink.MAV_MISSION_INVALID_PARAM5_X
     assert "cannot be represented" in h.gcs.texts()[-1] and core.mission.items() == ()
+
+
+def test_home_only_plan_is_requested_then_clears_the_mission():
+    core, h = make()
+    core.load_waypoints(2)
+    h.send(h.gcs.mav.mission_count_encode(1, 1, 1, 0))
+    assert [r.seq for r in h.gcs.received("MISSION_REQUEST_INT")] == [0]
+    h.send(waypoint(h.gcs, 0, 36.9, -122.0, frame=0))
+    assert h.gcs.received("MISSION_ACK")[-1].type == mavlink.MAV_MISSION_ACCEPTED and core.mission.items() == ()
