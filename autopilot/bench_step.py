@@ -2,8 +2,8 @@
 
     .venv/bin/python -m autopilot.bench_step [--seconds 300]
 
-Prints median, p99 and mean of core.step alone and the lockstep speed-up over real time (plant +
-core). It is a script, so it may read the clock; nothing in the core does.
+Prints median, p99 and mean of core.step alone (and the share spent in the CAN decoder) and the
+lockstep speed-up over real time (plant + core; the timing wrappers add a little). It is a script, so it may read the clock; nothing in the core does.
 """
 from __future__ import annotations
 
@@ -35,8 +35,17 @@ def main(argv: list[str] | None = None) -> int:
     if not result.accepted:
         print(f"mission refused: {result.reason}")
         return 1
-    durations = []
-    core_step = core.step
+    durations, decode_time, frames_seen = [], [0.0], [0]
+    core_step, decode = core.step, core.decoder.decode
+
+    def timed_decode(msg):
+        start = time.perf_counter()
+        out = decode(msg)
+        decode_time[0] += time.perf_counter() - start
+        frames_seen[0] += 1
+        return out
+
+    core.decoder.decode = timed_decode  # type: ignore[method-assign]
 
     def timed_step(t, frames):
         start = time.perf_counter()
@@ -52,6 +61,8 @@ def main(argv: list[str] | None = None) -> int:
     us = [d * 1e6 for d in durations]
     print(f"core.step over {len(us)} steps: median {statistics.median(us):.1f} us, "
           f"p99 {us[int(0.99 * (len(us) - 1))]:.1f} us, mean {statistics.fmean(us):.1f} us, max {us[-1]:.0f} us")
+    print(f"  of which canbus BusDecoder.decode: {decode_time[0] / len(us) * 1e6:.1f} us per step "
+          f"({frames_seen[0] / len(us):.2f} frames per step)")
     print(f"lockstep plant+core: {args.seconds / wall:.0f}x real time ({wall:.2f} s wall for {args.seconds:g} s)")
     print(f"final mode {core.snapshot().mode.value}, mission item {core.snapshot().mission_current}")
     return 0

@@ -36,6 +36,9 @@ from autopilot.sensing.sensor_state import GNSS_MODE_2D, GNSS_MODE_3D, SUBSYSTEM
 from canbus.frames import BusDecoder
 
 NOMINAL_DT = 0.01
+# Fault triggers are evaluated at 20 Hz (all their thresholds are >= 0.5 s; an e-stop request acts at
+# once), which adds at most 0.05 s to each documented detection time.
+HEALTH_PERIOD_S = 0.05
 MAX_DT = 0.1        # a longer gap (a stalled shell) is integrated as this, not extrapolated blindly
 _OUTLIERS = frozenset({FixVerdict.SLEW, FixVerdict.ZERO, FixVerdict.OUT_OF_RANGE})
 SEVERITY_EMERGENCY, SEVERITY_CRITICAL, SEVERITY_WARNING, SEVERITY_NOTICE, SEVERITY_INFO = 0, 2, 4, 5, 6
@@ -131,6 +134,7 @@ class AutopilotCore:
         self.rc_override = False
         self._pending: list[can.Message] = []
         self._yaw_rate_raw: float | None = None
+        self._next_health_t = -math.inf
 
     # ------------------------------------------------------------------ the step
     def step(self, t: float, frames: Sequence[can.Message]) -> list[can.Message]:
@@ -144,7 +148,9 @@ class AutopilotCore:
             if decoded is not None:
                 sensors.apply(t, decoded)
         self._estimate(t, dt)
-        self._check_health(t)
+        if t >= self._next_health_t:
+            self._next_health_t = t + HEALTH_PERIOD_S
+            self._check_health(t)
         self._check_rc_override(t)
         demand = self.mode.update(self, t)
         if not self.armed and self.mode.mode is not Mode.FAULT:
@@ -160,6 +166,9 @@ class AutopilotCore:
         if revision is None or revision != self._gains_revision:
             self._g = _Gains(self.params)
             self._gains_revision = revision
+            if hasattr(self, "gps_filter"):
+                self.gps_filter.startup_fixes = self._g.startup_fixes
+                self.gps_filter.slew_limit_mps = self._g.slew_limit
 
     # ------------------------------------------------------------------ estimation (thesis §4.2-4.3)
     def _estimate(self, t: float, dt: float) -> None:

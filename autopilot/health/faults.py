@@ -9,6 +9,11 @@ Each trigger has a stable name (used in events and `VehicleSnapshot.fault_reason
   "gcs silent"        no ground-station heartbeat for GCS_TIMEOUT
   "rudder stalled"    rudder node reports its motor inoperable, or lags its order for STALL_TIME
   "prop stalled"      propeller below STALL_PROP_RPM with throttle > 0.2 for STALL_TIME
+
+Documented reaction time: a trigger is seen within its threshold plus the core's 0.05 s health period
+(plus the sender's own rate: the DST800 talks at 1 Hz, node STATUS at 2 Hz). In the step the boat
+enters Fault it orders the propeller to STANDBY with zero current and the rudder to centre; the rudder
+reaches centre at its slew rate (45 deg at 25.8 deg/s: 1.75 s) and is then no longer ordered.
 """
 from __future__ import annotations
 
