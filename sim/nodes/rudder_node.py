@@ -125,8 +125,7 @@ class RudderNode:
             self.calibration = Calibration.TO_CENTRE
         elif self.calibration is Calibration.TO_CENTRE and abs(a.angle_rad) <= a.deadband_rad + 1e-9:
             self.calibration = Calibration.NONE
-            self.calibrated = True
-            self.latest_order_rad = 0.0
+            self.calibrated = True              # from now on it follows the last order it heard
 
     def _check_stall(self, dt: float) -> None:
         a = self.actuator

@@ -104,3 +104,21 @@ def test_realtime_rates_latency_lever_arm_and_control():
     # Each 129025 carries the latest 4 Hz solution: latency .. latency + 0.25 s old, once a second exact.
     assert min(lags) == pytest.approx(LATENCY_S, abs=0.05)
     assert max(lags) < LATENCY_S + 0.25 + 0.05
+
+
+def test_sigint_stops_the_plant_cleanly():
+    plant = subprocess.Popen([sys.executable, "-m", "seaslug.cli", "sim", "--can-interface", "virtual",
+                              "--can-channel", "sim-sigint-test", "--control-port", "-1", "--log-level", "WARNING"],
+                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    time.sleep(2.0)
+    plant.send_signal(signal.SIGINT)
+    output, _ = plant.communicate(timeout=10)
+    assert plant.returncode == 0, output
+    assert "stopped after" in output and "Traceback" not in output
+
+
+def test_no_hub_is_a_clear_error():
+    result = subprocess.run([sys.executable, "-m", "seaslug.cli", "sim", "--can-port", str(_free_port()),
+                             "--control-port", "-1"], capture_output=True, text=True, timeout=30)
+    assert result.returncode == 1
+    assert "no CAN hub listening" in result.stderr
