@@ -146,7 +146,7 @@ def test_ground_station_silence_faults_after_30_s():
     lockstep.gcs_heartbeat_period = None
     last_heartbeat = lockstep.core.gcs_last_t
     assert lockstep.run_until_true(lambda: lockstep.core.snapshot().mode is Mode.FAULT, timeout=31.0)
-    assert lockstep.t - last_heartbeat == pytest.approx(30.0, abs=0.02)
+    assert 30.0 < lockstep.t - last_heartbeat <= 30.0 + 0.05 + 0.01  # threshold + health period
     assert lockstep.core.snapshot().fault_reasons == ("gcs silent",)
     lockstep.run_for(0.05)
     assert plant.truth.throttle == 0.0 and plant.truth.rudder_order_rad == 0.0
