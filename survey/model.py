@@ -41,6 +41,15 @@ class MissionError(ValueError):
     """A mission that cannot be used; the message is one sentence saying which item and why."""
 
 
+def item_int_scale(frame: int) -> float:
+    """Factor MISSION_ITEM_INT applies to x, y: 1e7 for global frames, 1e4 for local ones, else 1."""
+    if frame in GLOBAL_FRAMES:
+        return GLOBAL_SCALE
+    if frame in LOCAL_FRAMES:
+        return LOCAL_SCALE
+    return 1.0
+
+
 def _float32(value: float) -> float:
     return float(np.float32(value))
 
@@ -87,12 +96,16 @@ class Waypoint:
                     raise MissionError(f"latitude {x!r} is not within -90..90 degrees")
                 if abs(y) > 180.0:
                     raise MissionError(f"longitude {y!r} is not within -180..180 degrees")
-                x, y = round(x * GLOBAL_SCALE) / GLOBAL_SCALE, round(y * GLOBAL_SCALE) / GLOBAL_SCALE
-            else:
-                limit = 2**31 / LOCAL_SCALE
-                if abs(x) >= limit or abs(y) >= limit:
-                    raise MissionError(f"local offset ({x!r}, {y!r}) m exceeds MAVLink's +-{limit:.0f} m")
-                x, y = round(x * LOCAL_SCALE) / LOCAL_SCALE, round(y * LOCAL_SCALE) / LOCAL_SCALE
+        else:
+            # MISSION_ITEM_INT carries x, y as integers: an unset (NaN) param5/6 of a command without a position is 0.
+            x, y = (0.0 if math.isnan(v) else v for v in (x, y))
+            if not (math.isfinite(x) and math.isfinite(y)):
+                raise MissionError(f"x, y ({x!r}, {y!r}) must be finite numbers")
+        scale = item_int_scale(self.frame)
+        limit = 2**31 / scale
+        if abs(x) >= limit or abs(y) >= limit:
+            raise MissionError(f"x, y ({x!r}, {y!r}) exceed MAVLink's +-{limit:.0f} in frame {self.frame}")
+        x, y = round(x * scale) / scale, round(y * scale) / scale
         object.__setattr__(self, "x", x)
         object.__setattr__(self, "y", y)
 

@@ -27,7 +27,7 @@ from mavsdk.asyncio.plugins.mission_raw import MissionItem, MissionRawAsync, Mis
 from mavsdk.asyncio.plugins.telemetry import TelemetryAsync
 from mavsdk.logging import log_subscribe
 
-from survey.model import GLOBAL_FRAMES, GLOBAL_SCALE, LOCAL_FRAMES, LOCAL_SCALE, Mission, MissionError, Waypoint, check_capacity
+from survey.model import Mission, MissionError, Waypoint, check_capacity, item_int_scale
 
 DEFAULT_URL = "udpin://0.0.0.0:14540"
 DEFAULT_CONNECT_TIMEOUT_S = 15.0
@@ -56,14 +56,6 @@ def _silence_mavsdk_log(_level, _message, _file, _line) -> bool:
     return True
 
 
-def _scale(frame: int) -> float:
-    if frame in GLOBAL_FRAMES:
-        return GLOBAL_SCALE
-    if frame in LOCAL_FRAMES:
-        return LOCAL_SCALE
-    return 1.0
-
-
 def to_mission_items(mission: Mission, home_first: bool = False) -> list[MissionItem]:
     """MISSION_ITEM_INT items for mission_raw; with `home_first` a placeholder home leads at seq 0."""
     waypoints = list(mission.items)
@@ -71,7 +63,7 @@ def to_mission_items(mission: Mission, home_first: bool = False) -> list[Mission
         waypoints.insert(0, Waypoint(0.0, 0.0, frame=0))
     items = []
     for seq, wp in enumerate(waypoints):
-        scale = _scale(wp.frame)
+        scale = item_int_scale(wp.frame)
         items.append(
             MissionItem(
                 seq=seq, frame=wp.frame, command=wp.command, current=int(seq == 0), autocontinue=int(wp.autocontinue),
@@ -87,7 +79,7 @@ def from_mission_items(items: list[MissionItem], home_first: bool = False) -> Mi
         items = items[1:]
     waypoints = []
     for item in items:
-        scale = _scale(item.frame)
+        scale = item_int_scale(item.frame)
         try:
             waypoints.append(
                 Waypoint(

@@ -47,7 +47,8 @@ def test_positions_are_held_at_mission_item_int_resolution():
         (lambda: Waypoint.at(95.0, 10.0), "latitude 95.0 is not within -90..90"),
         (lambda: Waypoint.at(10.0, -181.0), "longitude -181.0 is not within -180..180"),
         (lambda: Waypoint.at(math.nan, 10.0), "must be finite"),
-        (lambda: Waypoint.offset(1e6, 0.0), "exceeds MAVLink"),
+        (lambda: Waypoint.offset(1e6, 0.0), "exceed MAVLink's \\+-214748 in frame 7"),
+        (lambda: Waypoint(math.inf, 0.0, frame=FRAME_MISSION, command=178), "must be finite"),
         (lambda: Waypoint(1.0, 2.0, frame=40), "not a MAV_FRAME"),
         (lambda: Waypoint(1.0, 2.0, command=-1), "not a MAV_CMD"),
         (lambda: Waypoint.at(1.0, 2.0, param1=math.inf), "param1 must be finite"),
@@ -56,6 +57,12 @@ def test_positions_are_held_at_mission_item_int_resolution():
 def test_bad_waypoints_are_refused_with_one_sentence(build, message):
     with pytest.raises(MissionError, match=message):
         build()
+
+
+def test_commands_without_position_carry_integer_x_y():
+    speed = Waypoint(math.nan, math.nan, frame=FRAME_MISSION, command=178, param2=1.5)
+    assert (speed.x, speed.y) == (0.0, 0.0)  # QGC writes null for unused params 5/6
+    assert Waypoint(2.4, 0.0, frame=FRAME_MISSION, command=177).x == 2.0
 
 
 def test_nan_params_compare_equal_and_name_is_not_identity():
