@@ -30,7 +30,7 @@ from survey.thesis_missions import THESIS_MISSION_NAMES, thesis_mission, thesis_
 
 PERIOD_S = 0.01                 # the 100 Hz control loop
 GCS_HEARTBEAT_TICKS = 100       # the ground station's 1 Hz heartbeat keeps the core out of "gcs silent"
-FIX_TIMEOUT_S = 120.0           # no position fix by then: the run is refused, not waited on forever
+FIX_TIMEOUT_S = 120.0           # not started by then (no fix, start refused): the run fails, not waits forever
 SLOWEST_EXPECTED_MPS = 0.5      # default horizon: the whole path at this speed, plus the fix wait
 LOCKSTEP_EPOCH_S = 1_427_475_600.0  # 2015-03-27 17:00 UTC, the first trapezoid day: stamps lockstep logs
 
@@ -160,13 +160,19 @@ def _fly(plant, core, driver, logger, name, waypoints_ne, horizon, progress, wal
             logger.record_tick(t, core.snapshot())
         return t
 
-    while not core.snapshot().position_fix:
-        if step() > FIX_TIMEOUT_S:
-            raise EvaluationError(f"no position fix after {FIX_TIMEOUT_S:.0f} s of simulated time")
-    t0 = lock.tick * PERIOD_S
-    for what, result in (("arm", driver.set_actuators_enabled(t0, True)), ("start", driver.start_mission(t0, 0))):
-        if not result.accepted:
-            raise EvaluationError(f"{what} refused: {result.reason}")
+    # Like an operator: once the fix is there, arm and start; retry each second while it is refused.
+    refusal = ""
+    while True:
+        t = lock.tick * PERIOD_S
+        if lock.tick % GCS_HEARTBEAT_TICKS == 0 and core.snapshot().position_fix:
+            refusal = _arm_and_start(driver, t)
+            if not refusal:
+                break
+        if t > FIX_TIMEOUT_S:
+            raise EvaluationError(f"mission not started after {FIX_TIMEOUT_S:.0f} s of simulated time: "
+                                  f"{refusal or 'no position fix'}")
+        step()
+    t0 = t
 
     # The plant's local plane is centred on the start like `_local`, so its truth needs no conversion.
     vessel = plant.vessel
@@ -198,6 +204,15 @@ def _fly(plant, core, driver, logger, name, waypoints_ne, horizon, progress, wal
     return make_record(name, np.arange(len(north)) * PERIOD_S, north, east, leg, (0.0, 0.0), waypoints_ne,
                        switches, energy_wh=_energy_wh(plant.truth) - energy_start, completed=completed,
                        wall_s=time.perf_counter() - wall_start, simulated_s=lock.tick * PERIOD_S)
+
+
+def _arm_and_start(driver: CoreDriver, t: float) -> str:
+    """Arm and start the mission at t; the refusal's reason, or "" when both were accepted."""
+    armed = driver.set_actuators_enabled(t, True)
+    if not armed.accepted:
+        return f"arm refused: {armed.reason}"
+    started = driver.start_mission(t, 0)
+    return "" if started.accepted else f"start refused: {started.reason}"
 
 
 def _energy_wh(truth) -> float:
