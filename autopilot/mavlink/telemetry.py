@@ -7,8 +7,9 @@ Stream sets (Hz per message). Byte rates measured by `python -m autopilot.mavlin
   1.85 kB/s while a list downloads) and mission transfers, STATUSTEXT and the uplink (QGC's joystick
   alone is about 0.8 kB/s). Measured 823 B/s (1171 B/s signed).
 - "satellite": for a 1200 bit/s modem (150 B/s, thesis future work 5): HEARTBEAT, position every
-  5 s, status and navigation progress every 10 s, batteries every 20 s, parameters at 1/s.
-  Measured 43.5 B/s (64.7 B/s signed), leaving room for commands, mission items and STATUSTEXT.
+  5 s, status, navigation progress and the one-message HIGH_LATENCY2 summary every 10 s, batteries
+  every 20 s, parameters at 1/s.
+  Measured 48.9 B/s (71.5 B/s signed), leaving room for commands, mission items and STATUSTEXT.
 - "full": everything at the rates QGC's ArduPilot plugin asks for (loopback / SITL). Measured
   1386 B/s (1959 B/s signed).
 The SeaSlug dialect messages keep the firmware's ground-station rates (firmware_facts §4.1) in "radio".
@@ -20,9 +21,9 @@ import math
 from typing import Any, Callable
 
 from autopilot.api import Mode, VehicleSnapshot
-from mavlink_dialect import units
+from mavlink_dialect import modes, units
 
-from .context import SEVERITY_WARNING, Outgoing, ServiceContext
+from .context import SEVERITY_WARNING, Outgoing, ServiceContext, seaslug_mode
 from .identity import IdentityService
 
 UINT16_UNKNOWN = 65535
@@ -41,6 +42,17 @@ SENSOR_BITS = {
     "dst800": ("MAV_SYS_STATUS_SENSOR_DIFFERENTIAL_PRESSURE",),
     "wso100": ("MAV_SYS_STATUS_SENSOR_ABSOLUTE_PRESSURE",),
 }
+# health key -> HIGH_LATENCY2 failure flags, and whether the boat needs it (optional ones fail only
+# when they were seen and then went bad)
+HL_FAILURE_FLAGS = (
+    ("gps", ("HL_FAILURE_FLAG_GPS",), True),
+    ("imu", ("HL_FAILURE_FLAG_3D_GYRO", "HL_FAILURE_FLAG_3D_ACCEL", "HL_FAILURE_FLAG_3D_MAG"), True),
+    ("dst800", ("HL_FAILURE_FLAG_DIFFERENTIAL_PRESSURE",), True),
+    ("prop", ("HL_FAILURE_FLAG_ENGINE",), True),
+    ("power", ("HL_FAILURE_FLAG_BATTERY",), True),
+    ("wso100", ("HL_FAILURE_FLAG_ABSOLUTE_PRESSURE",), False),
+    ("rc", ("HL_FAILURE_FLAG_RC_RECEIVER",), False),
+)
 CONTROL_BITS = ("MAV_SYS_STATUS_SENSOR_YAW_POSITION", "MAV_SYS_STATUS_SENSOR_XY_POSITION_CONTROL")
 
 # message name -> Hz, per stream set. HEARTBEAT (1 Hz) comes from the identity service, which also
@@ -54,7 +66,7 @@ STREAM_SETS: dict[str, dict[str, float]] = {
     },
     "satellite": {
         "GLOBAL_POSITION_INT": 0.2, "SYS_STATUS": 0.1, "NAV_CONTROLLER_OUTPUT": 0.1,
-        "MISSION_CURRENT": 0.1, "BATTERY_STATUS": 0.05, "VFR_HUD": 0.1,
+        "MISSION_CURRENT": 0.1, "BATTERY_STATUS": 0.05, "VFR_HUD": 0.1, "HIGH_LATENCY2": 0.1,
     },
     "full": {
         "SYS_STATUS": 2, "GPS_RAW_INT": 5, "GLOBAL_POSITION_INT": 5, "ATTITUDE": 10, "VFR_HUD": 10,
@@ -134,6 +146,7 @@ class TelemetryService:
             "EXTENDED_SYS_STATE": self._extended_sys_state, "MAIN_POWER": self._main_power,
             "WSO100": self._wso100, "DST800": self._dst800, "BASIC_STATE2": self._basic_state2,
             "CURRENT_MODE": lambda snap: [identity.current_mode(snap)],
+            "HIGH_LATENCY2": self._high_latency2,
         }
         self.ids = {getattr(ctx.mavlink, f"MAVLINK_MSG_ID_{name}"): name for name in self.builders}
         self.default_intervals = {name: 1.0 / hz for name, hz in STREAM_SETS[stream_set].items()}
@@ -315,6 +328,44 @@ class TelemetryService:
         underway = snap.actuators_enabled and _finite(snap.ground_speed_mps) > 0.3
         state = m.MAV_LANDED_STATE_IN_AIR if underway else m.MAV_LANDED_STATE_ON_GROUND
         return [self.ctx.mav.extended_sys_state_encode(m.MAV_VTOL_STATE_UNDEFINED, state)]
+
+    def _high_latency2(self, snap: VehicleSnapshot) -> list[Any]:
+        """Everything a satellite-linked operator needs in one 42-byte message (MAVLink's answer to
+        thesis future work 5); fields without a SeaSlug measurement are 0."""
+        m = self.ctx.mavlink
+        failures = 0
+        for key, flag_names, required in HL_FAILURE_FLAGS:
+            state = snap.health.get(key)
+            healthy = state is not None and state.enabled and state.active
+            if not healthy and (required or (state is not None and state.enabled)):
+                for flag_name in flag_names:
+                    failures |= getattr(m, flag_name)
+        if not snap.position_fix:
+            failures |= m.HL_FAILURE_FLAG_ESTIMATOR
+        bank = snap.batteries[0] if snap.batteries else None
+        battery = self._percent(bank.remaining_fraction) if bank else -1
+        distance = _finite(snap.distance_to_waypoint_m, -1.0)
+        aim_north, aim_east = snap.aim_point_ne
+        aim_bearing = math.atan2(aim_east - snap.east_m, aim_north - snap.north_m)
+
+        def half_degrees(angle: float) -> int:
+            return 0 if not math.isfinite(angle) else _cdeg(angle) // 200
+
+        def fifths(speed: float) -> int:   # m/s * 5 in a uint8
+            return min(max(round(_finite(speed) * 5), 0), 255)
+
+        valid = snap.position_fix and _valid_position(snap.lat_deg, snap.lon_deg)
+        return [self.ctx.mav.high_latency2_encode(
+            round(snap.t * 1000) & 0xFFFFFFFF, m.MAV_TYPE_SURFACE_BOAT, self.ctx.profile.autopilot,
+            modes.custom_mode(seaslug_mode(snap.mode)),
+            units.lat_to_e7(snap.lat_deg) if valid else 0, units.lon_to_e7(snap.lon_deg) if valid else 0, 0, 0,
+            half_degrees(snap.heading_rad), half_degrees(aim_bearing),
+            min(round(distance / 10), UINT16_UNKNOWN) if distance >= 0 else 0,
+            round(min(abs(_finite(snap.throttle_command)), 1.0) * 100), fifths(snap.water_speed_mps),
+            fifths(snap.speed_setpoint_mps), fifths(snap.ground_speed_mps), fifths(snap.wind_speed_mps),
+            half_degrees(snap.wind_direction_rad), 0, 0, 0, 0, battery,
+            max(snap.mission_current, 0) + self.ctx.profile.mission_seq_offset if snap.mission_count else 0,
+            failures, 0, 0, 0)]
 
     def _main_power(self, snap: VehicleSnapshot) -> list[Any]:
         banks = {bank.name: bank for bank in snap.batteries}

@@ -317,3 +317,20 @@ def test_impossible_snapshot_values_are_left_out_not_sent():
     raw = h.gcs.received("GPS_RAW_INT")[-1]
     assert (raw.eph, raw.vel) == (65535, 65535)
     assert h.gcs.received("VFR_HUD")[-1].airspeed == 0.0
+
+
+def test_high_latency2_summarises_the_boat_for_the_satellite_link():
+    core = FakeCore()
+    core.load_waypoints(4)
+    health = dict(core.state.health)
+    health["gps"] = SubsystemHealth(True, False)
+    core.update(mode=Mode.AUTO, mission_current=2, distance_to_waypoint_m=1234.0, water_speed_mps=1.4,
+                health=health, aim_point_ne=(math.nan, math.nan))
+    core, h = make(telemetry="satellite", core=core)
+    h.run(11.0)
+    hl = h.gcs.received("HIGH_LATENCY2")
+    assert len(hl) == 2     # at start, then every 10 s
+    msg = hl[-1]
+    assert (msg.custom_mode, msg.latitude, msg.heading, msg.target_distance) == (10, 369639000, 45, 123)
+    assert (msg.airspeed, msg.groundspeed, msg.battery, msg.wp_num) == (7, 8, 80, 3)
+    assert msg.failure_flags == mavlink.HL_FAILURE_FLAG_GPS
