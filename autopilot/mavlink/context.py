@@ -12,7 +12,6 @@ from .profiles import IdentityProfile
 STATUSTEXT_CHUNK = 50  # STATUSTEXT.text length; longer texts go out as chunks sharing an id
 
 SEVERITY_WARNING = 4
-SEVERITY_NOTICE = 5
 SEVERITY_INFO = 6
 
 
