@@ -14,7 +14,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Hashable
 
 from autopilot.api import CommandResult, MissionItem, MissionResult, Refusal
@@ -113,10 +113,7 @@ class MissionService:
     def _wire_items(self) -> tuple[MissionItem, ...]:
         """The stored mission in MAVLink numbering."""
         stored = self.ctx.core.mission.items()
-        items = tuple(MissionItem(seq=i + self._offset, frame=item.frame, command=item.command, x=item.x,
-                                  y=item.y, z=item.z, param1=item.param1, param2=item.param2,
-                                  param3=item.param3, param4=item.param4, autocontinue=item.autocontinue)
-                      for i, item in enumerate(stored))
+        items = tuple(replace(item, seq=i + self._offset) for i, item in enumerate(stored))
         if self._offset:
             home = self.ctx.core.snapshot().home or (0.0, 0.0)
             items = (MissionItem(seq=0, frame=3, command=MAV_CMD_NAV_WAYPOINT, x=home[0], y=home[1]),) + items
@@ -198,11 +195,8 @@ class MissionService:
         if len(upload.items) < upload.count:
             return [self._request(upload, t)]
         self._upload = None
-        kept = [item for item in upload.items if item.seq >= self._offset]
-        renumbered = [MissionItem(seq=i, frame=it.frame, command=it.command, x=it.x, y=it.y, z=it.z,
-                                  param1=it.param1, param2=it.param2, param3=it.param3, param4=it.param4,
-                                  current=it.current, autocontinue=it.autocontinue)
-                      for i, it in enumerate(kept)]
+        kept = [item for item in upload.items if item.seq >= self._offset]   # drop home (rover item 0)
+        renumbered = [replace(item, seq=i) for i, item in enumerate(kept)]
         return self._finish(partner, peer, upload.mission_type, self.ctx.core.mission.replace(renumbered),
                             upload.count - 1)
 
