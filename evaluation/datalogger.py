@@ -31,6 +31,7 @@ import can
 
 import mavlink_dialect
 from autopilot.api import VehicleSnapshot
+from canbus.nodes import PrimaryError
 
 log = logging.getLogger("seaslug.datalogger")
 
@@ -42,6 +43,22 @@ PARAM_TYPE_REAL32 = 9            # MAV_PARAM_TYPE_REAL32: every SeaSlug paramete
 DIRECTIONS = ("in", "out")
 
 _MODE_VALUES = {"manual": 0, "hold": 1, "auto": 2, "return": 3, "fault": 4}  # SEASLUG_MODE
+
+# CONTROLLER_DATA.fault_flags: the thesis' primary nodeErrors bits where a trigger has one, SeaSlug
+# health-check bits from bit 16 for the rest (seaslug.xml), OTHER_FAULT_BIT for a trigger not listed.
+FAULT_BITS = {
+    "gcs silent": PrimaryError.GCS_DISCONNECTED,
+    "gps lost": PrimaryError.GPS_DISCONNECTED,
+    "dst800 lost": PrimaryError.DST800_DISCONNECTED,
+    "emergency stop": PrimaryError.ESTOP_OR_ACS300_DISCONNECTED,
+    "prop lost": PrimaryError.ESTOP_OR_ACS300_DISCONNECTED,
+    "imu lost": PrimaryError.IMU_DISCONNECTED,
+    "rudder lost": PrimaryError.RUDDER_DISCONNECTED,
+    "rudder stalled": PrimaryError.RUDDER_ERRORS,
+    "gps bad": 1 << 16,
+    "prop stalled": 1 << 17,
+}
+OTHER_FAULT_BIT = 1 << 31
 
 
 @dataclass(frozen=True)
@@ -62,13 +79,21 @@ def _deg_e7(value: float) -> int:
     return int(round(value * 1e7)) if math.isfinite(value) else 0
 
 
+def fault_flags(snapshot: VehicleSnapshot) -> int:
+    """The CONTROLLER_DATA fault bits of the snapshot's fault triggers and RC override."""
+    flags = int(PrimaryError.MANUAL_OVERRIDE) if snapshot.rc_override else 0
+    for reason in snapshot.fault_reasons:
+        flags |= int(FAULT_BITS.get(reason, OTHER_FAULT_BIT))
+    return flags
+
+
 def controller_data_from_snapshot(mav, snapshot: VehicleSnapshot,
-                                  segment: tuple[tuple[float, float], tuple[float, float]] | None = None,
-                                  fault_flags: int = 0):
+                                  segment: tuple[tuple[float, float], tuple[float, float]] | None = None):
     """CONTROLLER_DATA for one tick from what the core reports in its snapshot.
 
-    `segment` is the (from, to) leg in local north/east metres when the caller knows it; fields the
-    snapshot does not carry (raw accelerations, GPS new-data bits) are NaN or 0 as the XML allows.
+    `segment` is the (from, to) leg in local north/east metres when the caller knows it. What the
+    snapshot does not carry is NaN (raw accelerations, the drive's reported throttle) or 0 (GPS
+    new-data bits), as the XML allows.
     """
     (last_n, last_e), (next_n, next_e) = segment if segment is not None else ((math.nan,) * 2, (math.nan,) * 2)
     body = snapshot.body_rates_rps
@@ -97,10 +122,10 @@ def controller_data_from_snapshot(mav, snapshot: VehicleSnapshot,
         commanded_rudder_angle=_finite(snapshot.rudder_command_rad),
         commanded_throttle=_finite(snapshot.throttle_command),
         rudder_angle=_finite(snapshot.rudder_angle_rad),
-        throttle=_finite(snapshot.throttle_command),
+        throttle=math.nan,
         prop_speed=_finite(snapshot.prop_rpm),
         mode=_MODE_VALUES[snapshot.mode.value],
-        fault_flags=fault_flags,
+        fault_flags=fault_flags(snapshot),
     )
 
 

@@ -159,3 +159,32 @@ def test_log_is_readable_after_kill_9_up_to_the_last_second(tmp_path):
     assert messages and all(m.get_type() == "HEARTBEAT" for m in messages)
     last_logged = messages[-1]._timestamp - 1.7e9
     assert last_logged >= last_recorded - 1.0 - 0.05
+
+
+def test_a_core_snapshot_becomes_the_ticks_controller_data(tmp_path):
+    from dataclasses import replace
+
+    import numpy as np
+
+    from autopilot.api import Mode
+    from evaluation.lockstep import Lockstep
+    from evaluation.runner import EvaluationSpec, make_core, make_plant, resolve_mission
+
+    _name, _mission, start = resolve_mission("trapezoid")
+    core = make_core()
+    lock = Lockstep(make_plant(EvaluationSpec(), start), core)
+    lock.run_until_true(lambda: core.snapshot().position_fix, 60.0)
+    snapshot = core.snapshot()
+    faulted = replace(snapshot, mode=Mode.FAULT, fault_reasons=("rudder stalled", "gps bad", "new trouble"))
+    with Datalogger(tmp_path, epoch_s=EPOCH, fsync=False) as logger:
+        logger.record_tick(snapshot.t, snapshot)
+        logger.record_tick(snapshot.t, faulted)
+        path = logger.path
+    normal, fault = read_log(path)
+    assert normal.time_boot_ms == round(snapshot.t * 1000)
+    assert normal.lat == round(snapshot.lat_deg * 1e7) and normal.reset == 0 and normal.mode == 0
+    assert normal.north == np.float32(snapshot.north_m) and normal.yaw == np.float32(snapshot.heading_rad)
+    assert normal.commanded_rudder_angle == np.float32(snapshot.rudder_command_rad)
+    assert normal.fault_flags == 0
+    assert fault.mode == 4 and fault.fault_flags == 0x0800 | (1 << 16) | (1 << 31)
+    assert math.isnan(normal.throttle)  # the snapshot does not carry the drive's reported throttle
