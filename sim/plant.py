@@ -130,8 +130,8 @@ class Plant:
         out: list[can.Message] = []
         first = tick if self._tick is None else self._tick + 1
         for k in range(first, tick + 1):
+            self._tick = k
             self._advance(k, k / TICKS_PER_SECOND, out)
-        self._tick = tick
         return out
 
     def emulating(self, key: str, t: float) -> bool:

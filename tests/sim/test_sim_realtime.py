@@ -57,7 +57,7 @@ def test_realtime_rates_latency_lever_arm_and_control():
             while (now := time.monotonic()) - start < WINDOW_S:
                 msg = autopilot.recv(timeout=0.1)
                 if msg is not None:
-                    frames.append((now - start, msg))
+                    frames.append((time.monotonic() - start, msg))
                 if not throttle_sent and now - start > 2.0:
                     for command in throttle_command(1000):
                         autopilot.send(command)
@@ -101,9 +101,10 @@ def test_realtime_rates_latency_lever_arm_and_control():
                 lags.append(t_fix - (t0 + (centre - n0) / (n1 - n0) * (t1 - t0)))
                 break
     assert len(lags) > 20
-    # Each 129025 carries the latest 4 Hz solution: latency .. latency + 0.25 s old, once a second exact.
-    assert min(lags) == pytest.approx(LATENCY_S, abs=0.05)
-    assert max(lags) < LATENCY_S + 0.25 + 0.05
+    # The 5 Hz 129025 carries the latest 4 Hz solution, aged 0, 0.05, 0.1, 0.15 or 0.2 s on top of the
+    # latency (in turn, so 0.1 s on average); once a second it leaves with its solution.
+    assert min(lags) == pytest.approx(LATENCY_S, abs=0.03)
+    assert sum(lags) / len(lags) == pytest.approx(LATENCY_S + 0.1, abs=0.03)
 
 
 def test_sigint_stops_the_plant_cleanly():
