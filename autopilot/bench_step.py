@@ -2,8 +2,9 @@
 
     .venv/bin/python -m autopilot.bench_step [--seconds 300]
 
-Prints median, p99 and mean of core.step alone (and the share spent in the CAN decoder) and the
-lockstep speed-up over real time (plant + core; the timing wrappers add a little). It is a script, so it may read the clock; nothing in the core does.
+Prints median, p99 and mean of core.step alone (and the share spent in the CAN decoder) as CPU time
+(process_time, so other load on a shared machine does not inflate it), and the lockstep speed-up over
+real time as wall time (plant + core; the timing wrappers add a little). It is a script, so it may read the clock; nothing in the core does.
 """
 from __future__ import annotations
 
@@ -39,18 +40,18 @@ def main(argv: list[str] | None = None) -> int:
     core_step, decode = core.step, core.decoder.decode
 
     def timed_decode(msg):
-        start = time.perf_counter()
+        start = time.process_time()
         out = decode(msg)
-        decode_time[0] += time.perf_counter() - start
+        decode_time[0] += time.process_time() - start
         frames_seen[0] += 1
         return out
 
     core.decoder.decode = timed_decode  # type: ignore[method-assign]
 
     def timed_step(t, frames):
-        start = time.perf_counter()
+        start = time.process_time()
         out = core_step(t, frames)
-        durations.append(time.perf_counter() - start)
+        durations.append(time.process_time() - start)
         return out
 
     core.step = timed_step  # type: ignore[method-assign]
@@ -59,7 +60,7 @@ def main(argv: list[str] | None = None) -> int:
     wall = time.perf_counter() - wall
     durations.sort()
     us = [d * 1e6 for d in durations]
-    print(f"core.step over {len(us)} steps: median {statistics.median(us):.1f} us, "
+    print(f"core.step CPU time over {len(us)} steps: median {statistics.median(us):.1f} us, "
           f"p99 {us[int(0.99 * (len(us) - 1))]:.1f} us, mean {statistics.fmean(us):.1f} us, max {us[-1]:.0f} us")
     print(f"  of which canbus BusDecoder.decode: {decode_time[0] / len(us) * 1e6:.1f} us per step "
           f"({frames_seen[0] / len(us):.2f} frames per step)")

@@ -32,8 +32,8 @@ from autopilot.mission.store import (
 )
 from autopilot.modes.behaviours import NEUTRAL, RELEASED, Demand, FaultMode, make_modes
 from autopilot.params import ParameterStore
+from autopilot.sensing.decoding import SensorDecoder
 from autopilot.sensing.sensor_state import GNSS_MODE_2D, GNSS_MODE_3D, SUBSYSTEMS, SensorState
-from canbus.frames import BusDecoder
 
 NOMINAL_DT = 0.01
 # Fault triggers are evaluated at 20 Hz (all their thresholds are >= 0.5 s; an e-stop request acts at
@@ -80,7 +80,7 @@ class AutopilotCore:
         self._refresh_gains()
         self.mission = Mission(mission_capacity, min_spacing=lambda: self.params.get("WP_SWITCH_DIST"),
                                guard=self._mission_change_guard, max_speed=lambda: self.params.get("SPD_MAX"))
-        self.decoder = BusDecoder()
+        self.decoder = SensorDecoder()
         self.sensors = SensorState()
         self.gps_filter = GpsFixFilter(self._g.startup_fixes, self._g.slew_limit)
         self.extrapolator = PositionExtrapolator()
