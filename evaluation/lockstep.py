@@ -95,6 +95,10 @@ class Lockstep:
     def start_mission(self, first_seq: int = 0) -> CommandResult:
         return self.core.start_mission(self.t, first_seq)
 
+    def set_param(self, name: str, value: float):
+        """PARAM_SET: refused with a reason when locked in the current mode or out of range."""
+        return self.core.params.set(name, value, self.core.snapshot().mode)
+
     def manual(self, rudder: float, throttle: float) -> CommandResult:
         return self.core.set_manual_input(self.t, rudder, throttle)
 

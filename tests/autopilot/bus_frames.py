@@ -51,5 +51,5 @@ def all_core(lat, lon, *, skip=(), speed=1.5, cog=0.0, yaw=0.0, rate_z=0.0):
     if "rudder" not in skip:
         frames += rudder()
     if "prop" not in skip:
-        frames += prop()
+        frames += prop(rpm=150.0)  # turning, as the boat is under way
     return frames

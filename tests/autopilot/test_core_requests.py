@@ -165,3 +165,34 @@ def test_speed_home_and_reposition_requests_validate():
     assert core.reposition(bench.t, LAT + 300 * NORTH_DEG_PER_M, LON).accepted
     assert core.snapshot().mode is Mode.AUTO
     assert not core.request_mode(bench.t, Mode.FAULT).accepted
+
+
+def test_end_of_mission_loops_when_asked():
+    bench = Bench()
+    bench.run(3.0)
+    core = bench.core
+    assert core.params.set("MIS_END_ACTION", 1, core.snapshot().mode).accepted
+    assert core.params.set("STALL_RUD_ERR", 45.0, core.snapshot().mode).accepted  # the bench rudder never moves
+    items = [MissionItem(seq=0, frame=MissionFrame.LOCAL_OFFSET_NED, command=16, x=20.0, y=0.0),
+             MissionItem(seq=1, frame=MissionFrame.LOCAL_OFFSET_NED, command=16, x=40.0, y=0.0)]
+    assert core.mission.replace(items).result is MissionResult.ACCEPTED
+    assert core.start_mission(bench.t).accepted
+    core.drain_events()
+    bench.run(40.0)  # the bench boat steams north at 1.5 m/s whatever it is told
+    events = core.drain_events()
+    reached = [e.data["seq"] for e in events if e.kind is EventKind.WAYPOINT_REACHED]
+    complete = [e for e in events if e.kind is EventKind.MISSION_COMPLETE]
+    assert reached[:2] == [0, 1] and complete[0].data == {"loop": True}
+    assert core.snapshot().mode is Mode.AUTO and core.snapshot().mission_current in (0, 1)
+
+
+def test_return_navigates_home_then_holds():
+    bench = Bench()
+    bench.run(3.0)
+    core = bench.core
+    assert core.set_home(bench.t, LAT + 60.0 * NORTH_DEG_PER_M, LON).accepted  # ahead of the bench boat
+    assert core.request_mode(bench.t, Mode.RETURN).accepted
+    assert core.snapshot().mode is Mode.RETURN and core.snapshot().distance_to_waypoint_m != 0.0
+    bench.run(60.0)
+    assert core.snapshot().mode is Mode.HOLD
+    assert any(e.kind is EventKind.MODE_CHANGED and "Home reached" in e.text for e in core.drain_events())
