@@ -104,3 +104,16 @@ def test_bench_prints_every_figure(capsys):
                  "MAVLink radio stream set", "MAVLink satellite stream set"):
         assert text in out
     assert "ERROR" not in out
+
+
+def test_sweep_uses_an_existing_scheduler_when_given_one(tmp_path):
+    from dask.distributed import LocalCluster
+
+    out = tmp_path / "sweep.csv"
+    with LocalCluster(n_workers=1, processes=False, protocol="tcp", host="127.0.0.1",
+                      dashboard_address=None) as cluster:
+        code = main(["sweep", "--mission", "trapezoid", "--random", "2", "--range", "current_n=-0.2:0.2",
+                     "--horizon", "5", "--scheduler", cluster.scheduler_address, "--out", str(out)])
+    assert code == 0
+    table = pd.read_csv(out, keep_default_na=False)
+    assert len(table) == 2 and table["current_n"].between(-0.2, 0.2).all() and (table["error"] == "").all()
