@@ -76,13 +76,13 @@ class AutopilotCore:
 
     def __init__(self, params: ParameterTable | None = None, *, mission_capacity: int = DEFAULT_CAPACITY) -> None:
         self.params: ParameterTable = params if params is not None else ParameterStore()
+        self.gps_filter = GpsFixFilter()
         self._gains_revision = None
         self._refresh_gains()
         self.mission = Mission(mission_capacity, min_spacing=lambda: self.params.get("WP_SWITCH_DIST"),
                                guard=self._mission_change_guard, max_speed=lambda: self.params.get("SPD_MAX"))
         self.decoder = SensorDecoder()
         self.sensors = SensorState()
-        self.gps_filter = GpsFixFilter(self._g.startup_fixes, self._g.slew_limit)
         self.extrapolator = PositionExtrapolator()
         self.yaw_rate_filter = LowPass()
         self.speed_controller = SpeedController()
@@ -166,9 +166,8 @@ class AutopilotCore:
         if revision is None or revision != self._gains_revision:
             self._g = _Gains(self.params)
             self._gains_revision = revision
-            if hasattr(self, "gps_filter"):
-                self.gps_filter.startup_fixes = self._g.startup_fixes
-                self.gps_filter.slew_limit_mps = self._g.slew_limit
+            self.gps_filter.startup_fixes = self._g.startup_fixes
+            self.gps_filter.slew_limit_mps = self._g.slew_limit
 
     # ------------------------------------------------------------------ estimation (thesis §4.2-4.3)
     def _estimate(self, t: float, dt: float) -> None:
@@ -232,16 +231,14 @@ class AutopilotCore:
     def _reorigin(self, lat0: float, lon0: float) -> None:
         """Fix the local frame at a new reference (per mission), keeping the boat where it is."""
         assert self.frame is not None
-        drift_n = self.extrapolator.north - self.extrapolator.fix_north
-        drift_e = self.extrapolator.east - self.extrapolator.fix_east
         self.frame = LocalFrame(lat0, lon0)
-        self.extrapolator.reset(*self.frame.to_local(self.fix_lat, self.fix_lon))
-        self.extrapolator.advance(1.0, drift_n, drift_e)
-        g, heading = self._g, self.sensors.yaw if self.sensors.yaw == self.sensors.yaw else 0.0
-        self.north, self.east = self.extrapolator.north, self.extrapolator.east
-        if g.lever_arm:
-            dn, de = antenna_offset_ne(heading, g.gps_x, g.gps_y)
-            self.north, self.east = self.north - dn, self.east - de
+        self.extrapolator.rebase(*self.frame.to_local(self.fix_lat, self.fix_lon))
+        north, east = self.extrapolator.north, self.extrapolator.east
+        if self._g.lever_arm:
+            heading = self.sensors.yaw if self.sensors.yaw == self.sensors.yaw else 0.0
+            dn, de = antenna_offset_ne(heading, self._g.gps_x, self._g.gps_y)
+            north, east = north - dn, east - de
+        self.north, self.east = north, east
 
     # ------------------------------------------------------------------ health, faults, RC override
     def _check_health(self, t: float) -> None:

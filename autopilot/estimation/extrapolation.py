@@ -17,6 +17,12 @@ class PositionExtrapolator:
         self.fix_north = self.north = north_m
         self.fix_east = self.east = east_m
 
+    def rebase(self, north_m: float, east_m: float) -> None:
+        """The last fix expressed in a new frame; the integral since it is kept."""
+        self.north += north_m - self.fix_north
+        self.east += east_m - self.fix_east
+        self.fix_north, self.fix_east = north_m, east_m
+
     def advance(self, dt: float, v_north: float, v_east: float) -> None:
         self.north += v_north * dt
         self.east += v_east * dt

@@ -69,6 +69,9 @@ def test_extrapolation_integrates_velocity_and_resets_on_fix():
     assert (ex.north, ex.east) == pytest.approx((12.0, 19.0))
     ex.reset(11.9, 19.1)
     assert (ex.north, ex.east) == (11.9, 19.1)
+    ex.advance(0.5, 2.0, 0.0)
+    ex.rebase(1.9, -0.9)  # same fix seen from a frame 10 m north and 20 m east: integral kept
+    assert (ex.fix_north, ex.fix_east, ex.north, ex.east) == pytest.approx((1.9, -0.9, 2.9, -0.9))
 
 
 def test_lever_arm_offset_eq_4_12():
