@@ -150,7 +150,7 @@ def preview_mission(
 
 
 def _leg_name(leg: Leg) -> str:
-    return f"start->1" if leg.start_index < 0 else f"{leg.start_index + 1}->{leg.start_index + 2}"
+    return "start->1" if leg.start_index < 0 else f"{leg.start_index + 1}->{leg.start_index + 2}"
 
 
 def plot_mission(mission: Mission, path: str | Path, title: str | None = None) -> None:

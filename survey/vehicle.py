@@ -3,7 +3,7 @@
     async with connect("udpin://0.0.0.0:14540") as boat:
         await boat.upload(mission)
         assert await boat.download() == mission
-        await boat.start()
+        await boat.start()          # arms the actuators (MAVSDK action), then MAV_CMD_MISSION_START
 
 Missions go through the mission_raw plugin, so frames and commands reach the boat exactly as the
 `Mission` holds them (LOCAL_OFFSET_NED for relative missions). An ArduPilot-style autopilot (the
@@ -38,7 +38,7 @@ MISSION_RAW_REASONS = {
     MissionRawResult.TOO_MANY_MISSION_ITEMS: "the boat has no room for that many mission items",
     MissionRawResult.NO_SYSTEM: "no boat is connected",
     MissionRawResult.BUSY: "another mission transfer with the boat is in progress",
-    MissionRawResult.DENIED: "the boat denied the mission change (it refuses mission changes in Auto mode)",
+    MissionRawResult.DENIED: "the boat denied it (no mission changes in Auto mode or while another ground station transfers one)",
     MissionRawResult.UNSUPPORTED: "the boat does not support an item in this mission",
     MissionRawResult.INVALID_ARGUMENT: "the boat refused an item of this mission as invalid",
     MissionRawResult.INT_MESSAGES_NOT_SUPPORTED: "the boat does not speak the MISSION_ITEM_INT protocol",
