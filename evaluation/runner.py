@@ -23,6 +23,7 @@ from evaluation.core_driver import CoreDriver
 from evaluation.datalogger import Datalogger
 from evaluation.lockstep import Lockstep
 from evaluation.track import NO_LEG, TrackRecord, make_record
+from sim.config import DEFAULT_START_LAT, DEFAULT_START_LON
 from survey import geodesy
 from survey.formats import load_mission
 from survey.model import GLOBAL_FRAMES, Mission
@@ -61,7 +62,7 @@ def resolve_mission(name_or_path: str) -> tuple[str, Mission, StartPoint]:
     """The mission's name, its global waypoints and where the boat starts.
 
     Thesis missions start where ch. 5 says; a file's mission starts on its first waypoint heading
-    along the first leg (a relative file mission is anchored at the thesis trapezoid's start).
+    along the first leg (a relative file mission is anchored at the plant's default start position).
     """
     if name_or_path in THESIS_MISSION_NAMES:
         pose = thesis_start_pose(name_or_path)
@@ -72,8 +73,7 @@ def resolve_mission(name_or_path: str) -> tuple[str, Mission, StartPoint]:
                               f"({', '.join(THESIS_MISSION_NAMES)}) nor a file")
     mission = load_mission(path)
     if mission.is_relative:
-        pose = thesis_start_pose("trapezoid")
-        mission = mission.anchored(pose.lat, pose.lon)
+        mission = mission.anchored(DEFAULT_START_LAT, DEFAULT_START_LON)
     positions = mission.positions
     if len(positions) < 2 or any(p.frame not in GLOBAL_FRAMES for p in positions):
         raise EvaluationError(f"{path}: needs at least two global waypoints to evaluate path following")

@@ -1,0 +1,72 @@
+"""The datalogger wired into the real-time AutopilotShell records ticks, CAN frames, MAVLink and parameters."""
+import asyncio
+import time
+import uuid
+
+import can
+
+import mavlink_dialect
+from autopilot.mavlink import MavlinkServices
+from autopilot.params import ParameterStore
+from autopilot.shell import AutopilotShell
+from evaluation.datalogger import Datalogger
+from evaluation.runner import EvaluationSpec, make_core, make_plant, resolve_mission
+from evaluation.shell_logging import ShellRecorder, recorded_bus, recorded_link
+from gcs_bridge.link import MavlinkLink
+
+
+async def run_shell_for(seconds: float, directory) -> tuple[Datalogger, int]:
+    _name, _mission, start = resolve_mission("trapezoid")
+    plant, core = make_plant(EvaluationSpec(), start), make_core()
+    channel = f"test-{uuid.uuid4().hex}"
+    plant_bus = can.Bus(interface="virtual", channel=channel)
+    shell_bus = can.Bus(interface="virtual", channel=channel)
+    link = MavlinkLink(["udpin:127.0.0.1:0"])
+    logger = Datalogger(directory, epoch_s=time.time(), fsync=True)
+    recorder = ShellRecorder(logger, core)
+    shell = AutopilotShell(core, MavlinkServices(core), recorded_bus(shell_bus, recorder),
+                           recorded_link(link, recorder), after_step=recorder.after_step)
+    stop = asyncio.Event()
+    sent = 0
+
+    async def plant_loop():
+        nonlocal sent
+        tick = 0
+        while not stop.is_set():
+            received = []
+            while (frame := plant_bus.recv(timeout=0.0)) is not None:
+                received.append(frame)
+            for frame in plant.step(tick * 0.01, received):
+                plant_bus.send(frame)
+                sent += 1
+            tick += 1
+            await asyncio.sleep(0.01)
+
+    await link.open()
+    try:
+        plant_task = asyncio.create_task(plant_loop())
+        shell_task = asyncio.create_task(shell.run(stop))
+        await asyncio.sleep(seconds)
+        stop.set()
+        await shell_task
+        await plant_task
+    finally:
+        await link.close()
+        logger.close()
+        plant_bus.shutdown()
+        shell_bus.shutdown()
+    return logger, sent
+
+
+def test_the_shell_log_holds_every_tick_frame_message_and_parameter(tmp_path):
+    logger, frames_sent = asyncio.run(run_shell_for(1.5, tmp_path))
+    assert logger.status().error is None
+    conn = mavlink_dialect.mavutil().mavlink_connection(str(logger.path), dialect=mavlink_dialect.DIALECT_NAME)
+    counts: dict[str, int] = {}
+    while (msg := conn.recv_match()) is not None:
+        counts[msg.get_type()] = counts.get(msg.get_type(), 0) + 1
+    conn.close()
+    assert counts["CONTROLLER_DATA"] >= 100             # one per step of the 100 Hz loop
+    assert 0 < counts["CAN_FRAME"] <= frames_sent       # what reached the core over the bus
+    assert counts["PARAM_VALUE"] == len(ParameterStore().specs())  # the whole table at start, no change after
+    assert counts["HEARTBEAT"] >= 1                     # the services' own traffic, sent over the link
