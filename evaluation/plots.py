@@ -13,6 +13,9 @@ from evaluation.crosstrack import WITHIN_M, acquisition_index  # noqa: E402
 from evaluation.track import TrackRecord  # noqa: E402
 
 
+MAX_LEGEND_LEGS = 8
+
+
 def plot_track(record: TrackRecord, path: Path) -> Path:
     """Fig. 5.1: track in the local plane, desired path dashed, start/end and waypoint switches marked."""
     fig, ax = plt.subplots(figsize=(7, 6))
@@ -46,8 +49,9 @@ def plot_crosstrack_per_leg(record: TrackRecord, path: Path) -> Path:
     ax.axhline(-WITHIN_M, color="grey", linestyle=":")
     ax.set_xlabel("Time on leg (s)")
     ax.set_ylabel("Crosstrack error (m), + left")
-    ax.set_title(f"{record.mission}: crosstrack error per leg")
-    ax.legend(loc="best", fontsize="small", ncol=2)
+    ax.set_title(f"{record.mission}: crosstrack error per leg ({len(record.waypoints_ne)} legs)")
+    if len(record.waypoints_ne) <= MAX_LEGEND_LEGS:  # a survey's dozens of legs would hide the plot
+        ax.legend(loc="best", fontsize="small", ncol=2)
     return _save(fig, path)
 
 
