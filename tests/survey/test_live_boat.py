@@ -2,7 +2,7 @@
 import math
 
 import pytest
-from fake_vehicle import FakeBoat, free_udp_port
+from fake_boat import FakeBoat, free_udp_port
 from test_model_formats import RICH
 
 from survey import (

@@ -2,7 +2,7 @@
 import json
 
 import pytest
-from fake_vehicle import FakeBoat, free_udp_port
+from fake_boat import FakeBoat, free_udp_port
 
 from seaslug.cli import main
 from survey import load_mission, thesis_mission, thesis_pattern

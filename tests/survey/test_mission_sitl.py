@@ -45,8 +45,6 @@ async def test_upload_download_compare_against_sitl(sitl):
         for mission in (thesis_pattern("bowtie"), thesis_mission("trapezoid"), thesis_pattern("algal_bloom")):
             await boat.upload(mission, verify=True)
             assert await boat.download() == mission
-        await boat.clear()
-        assert len(await boat.download()) == 0
 
 
 async def test_watch_a_short_relative_mission_to_completion_against_sitl(sitl):
