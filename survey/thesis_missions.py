@@ -100,6 +100,7 @@ _FACTS = {
     "trapezoid": ThesisFacts(2300.0, 1.6, 26 * 60 + 37, "5.2.1"),
     "bowtie": ThesisFacts(1300.0, 1.6, 16 * 60 + 35, "5.2.2"),
     "algal_bloom": ThesisFacts(10900.0, 1.4, 2 * 3600 + 12 * 60, "5.3.1"),
+    # §5.3.2 says "2 hours and 33 seconds"; 10.5 km at the stated 1.1 m/s is 2 h 39 min, so minutes are meant.
     "front_detection": ThesisFacts(10000.0, 1.1, 2 * 3600 + 33 * 60, "5.3.2"),
 }
 
