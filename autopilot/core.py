@@ -30,7 +30,7 @@ from autopilot.mission.store import (
     CMD_NAV_RETURN_TO_LAUNCH, CMD_NAV_WAYPOINT, DEFAULT_CAPACITY, GLOBAL_FRAMES, NO_CHANGE, SPEED_TYPE_GROUND,
     Mission,
 )
-from autopilot.modes.behaviours import NEUTRAL, RELEASED, Demand, FaultMode, make_modes
+from autopilot.modes.behaviours import NEUTRAL, Demand, make_modes
 from autopilot.params import ParameterStore
 from autopilot.sensing.decoding import SensorDecoder
 from autopilot.sensing.sensor_state import GNSS_MODE_2D, GNSS_MODE_3D, SUBSYSTEMS, SensorState

@@ -23,7 +23,6 @@ class Demand:
 
 
 NEUTRAL = Demand(0.0, 0.0)
-RELEASED = Demand(None, None)
 
 
 class Vehicle(Protocol):

@@ -1,38 +1,14 @@
-"""Closed loop with the plant in lockstep: line acquisition, the 180 deg turn, the thesis missions,
-fault triggers, RC override and refused Auto (thesis ch. 4-5, issue 4 "done when")."""
+"""Closed loop with the plant in lockstep: line acquisition, the 180 deg turn, fault triggers, RC
+override and refused Auto (thesis ch. 4-5, issue 4 "done when"); the thesis missions are in
+test_thesis_missions.py."""
 import math
 
 import pytest
 
 from autopilot.api import EventKind, MissionFrame, Mode
-from autopilot.core import AutopilotCore
-from autopilot.estimation.local_frame import LocalFrame
-from evaluation.lockstep import Lockstep
-from sim.config import EMULATED_NODES, PlantConfig
-from sim.plant import Plant
-from survey.thesis_missions import thesis_mission, thesis_start_pose
+from sim.config import EMULATED_NODES
+from tests.autopilot.lockstep_setup import crosstrack_of, make
 
-FAULT_PROP_STOPPED = 0.0
-
-
-def make(heading_deg=0.0, **config):
-    config.setdefault("rudder_calibrated", True)
-    config.setdefault("gps_startup_s", 2.0)
-    plant_config = PlantConfig(start_heading_rad=math.radians(heading_deg), **config)
-    plant = Plant(plant_config, seed=3)
-    lockstep = Lockstep(plant, AutopilotCore())
-    lockstep.run_until(5.0)  # GPS start-up and five good fixes
-    frame = LocalFrame(plant_config.start_lat_deg, plant_config.start_lon_deg)  # the plant's start point
-    return lockstep, plant, frame
-
-
-def crosstrack_of(plant, wp0, wp1):
-    """Signed distance of the true centre from the line wp0 -> wp1 (north/east m), + to the right."""
-    (n0, e0), (n1, e1) = wp0, wp1
-    length = math.hypot(n1 - n0, e1 - e0)
-    tn, te = (n1 - n0) / length, (e1 - e0) / length
-    truth = plant.truth
-    return -(truth.north_m - n0) * te + (truth.east_m - e0) * tn
 
 
 def test_line_acquisition_from_150_m_off_the_path():
@@ -75,25 +51,6 @@ def test_180_degree_turn_reacquires_without_sustained_oscillation():
     assert max(abs(r) for t, r in rudder[-6000:]) < math.radians(2.0)
 
 
-@pytest.mark.parametrize("name", ["trapezoid", "bowtie"])
-def test_thesis_mission_full_waypoint_sequence(name):
-    mission = thesis_mission(name)
-    start = thesis_start_pose(name)
-    lockstep, plant, _ = make(heading_deg=start.heading_deg, start_lat_deg=start.lat, start_lon_deg=start.lon)
-    points = [(wp.x, wp.y) for wp in mission.positions]
-    assert lockstep.upload_waypoints(points, MissionFrame.GLOBAL).result.name == "ACCEPTED"
-    assert lockstep.start_mission(0).accepted
-    complete = lambda: any(e.kind is EventKind.MISSION_COMPLETE for e in lockstep.events[-4:])  # noqa: E731
-    assert lockstep.run_until_true(complete, timeout=2000.0)
-    assert lockstep.core.snapshot().mode is Mode.HOLD
-    reached = [e.data["seq"] for e in lockstep.events_of(EventKind.WAYPOINT_REACHED)]
-    assert reached == list(range(len(points)))
-    currents = [e.data["seq"] for e in lockstep.events_of(EventKind.MISSION_CURRENT)]
-    assert currents == list(range(len(points)))
-    assert lockstep.events_of(EventKind.MISSION_COMPLETE)[-1].data == {"loop": False}
-    assert not lockstep.events_of(EventKind.FAULT_TRIGGERED)
-
-
 def running_mission():
     lockstep, plant, frame = make()
     lockstep.upload_waypoints([frame.to_global(0.0, 0.0), frame.to_global(2000.0, 0.0)])
@@ -132,7 +89,7 @@ def test_fault_trigger_centres_rudder_and_stops_propeller(case):
     assert fired and fired[0].t - t_fault <= allowed
     lockstep.run_for(0.05)
     if case not in ("acs300_outage", "prop_stall"):   # a silent or latched drive takes no orders
-        assert plant.truth.throttle == FAULT_PROP_STOPPED
+        assert plant.truth.throttle == 0.0
     if case not in ("rudder_node_outage", "rudder_stall"):  # a dead or jammed rudder cannot move
         assert plant.truth.rudder_order_rad == 0.0
         lockstep.run_for(2.0)                          # 45 deg at 0.45 rad/s takes 1.75 s
