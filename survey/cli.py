@@ -1,8 +1,8 @@
 """`seaslug mission ...`: plan, preview, upload, download, clear, start and watch missions.
 
 Every subcommand is a thin layer over the `survey` API. Failures print one sentence to stderr and
-exit non-zero: 1 for errors, and for `watch` 3 on Fault, 4 on link loss, 5 when the boat leaves
-Auto before the mission ends.
+exit non-zero: 1 for errors, 130 on Ctrl-C, and for `watch` 3 on Fault, 4 on link loss, 5 when
+the boat leaves Auto before the mission ends.
 """
 from __future__ import annotations
 
@@ -38,6 +38,7 @@ from survey import (
 )
 
 EXIT_ERROR = 1
+EXIT_INTERRUPTED = 130
 WATCH_EXIT = {Outcome.COMPLETE: 0, Outcome.FAULT: 3, Outcome.LINK_LOST: 4, Outcome.LEFT_AUTO: 5}
 
 
@@ -75,7 +76,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
     _connection_options(download)
 
     _connection_options(sub.add_parser("clear", help="clear the boat's mission"))
-    _connection_options(sub.add_parser("start", help="start the uploaded mission (the boat switches to Auto)"))
+    start = sub.add_parser("start", help="arm and start the uploaded mission (the boat switches to Auto)")
+    start.add_argument("--no-arm", action="store_true", help="do not enable the actuators first")
+    _connection_options(start)
 
     watch = sub.add_parser("watch", help="follow the running mission until it completes")
     _speed_option(watch)
@@ -187,7 +190,7 @@ async def _with_boat(args: argparse.Namespace) -> int:
             await boat.clear()
             print("mission cleared")
         elif args.action == "start":
-            await boat.start()
+            await boat.start(arm=not args.no_arm)
             print("mission started")
         elif args.action == "watch":
             return await _watch(args, boat)
@@ -229,3 +232,6 @@ def run(args: argparse.Namespace) -> int:
     except (MissionError, VehicleError, ValueError) as exc:
         print(f"seaslug mission {args.action}: {exc}", file=sys.stderr)
         return EXIT_ERROR
+    except KeyboardInterrupt:
+        print(f"seaslug mission {args.action}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
