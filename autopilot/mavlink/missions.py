@@ -9,7 +9,11 @@
 - One transfer at a time: another ground station gets MAV_MISSION_DENIED until it ends.
 - A lone MISSION_ITEM(_INT) with current = 2 is ArduPilot's guided go-to: `core.reposition`.
 - In the rover profile MAVLink item 0 is home (ArduPilot): downloads start with it, uploads drop it,
-  and every sequence number the core sees is shifted by one.
+  and every sequence number the core sees is shifted by one. QGC, Mission Planner and MAVProxy send
+  that home item as a NAV_WAYPOINT in an absolute-altitude frame (GLOBAL); MAVSDK's mission plugin
+  sends none and starts with the first real waypoint (relative altitude), except in `clear_mission`,
+  whose home-only plan is a waypoint at 0,0. So an upload whose item 0 is neither keeps every item, and that ground station then gets downloads without a
+  home item too: nobody's first waypoint is dropped. MISSION_CURRENT stays in ArduPilot numbering.
 """
 from __future__ import annotations
 
@@ -29,6 +33,7 @@ INT32_MAX = 2**31 - 1
 MAV_CMD_NAV_WAYPOINT = 16
 GUIDED_GOTO = 2   # MISSION_ITEM.current value ArduPilot uses for "go to this point now"
 GLOBAL_FRAMES = frozenset({0, 3, 5, 6, 10, 11})   # x, y in degrees (degE7 on the *_INT messages)
+HOME_FRAMES = frozenset({0, 5})                   # GLOBAL(_INT): absolute altitude, as a home position is
 LOCAL_FRAMES = frozenset({1, 7, 8, 9})            # x, y in metres (m * 1e4 on the *_INT messages)
 
 
@@ -91,6 +96,7 @@ class MissionService:
         self._download: _Download | None = None
         # (partner, last seq, ack result) of the last finished upload, to re-ack a re-sent last item
         self._last_upload: tuple[tuple[int, int], int, int, int] | None = None
+        self._without_home: set[tuple[int, int]] = set()  # ground stations that upload no home item
 
     # --- helpers ---
     @property
@@ -110,17 +116,21 @@ class MissionService:
         download = self._download
         return download is not None and download.partner != partner and not download.all_sent
 
-    def _wire_items(self) -> tuple[MissionItem, ...]:
-        """The stored mission in MAVLink numbering."""
+    def _offset_for(self, partner: tuple[int, int]) -> int:
+        return 0 if partner in self._without_home else self._offset
+
+    def _wire_items(self, partner: tuple[int, int]) -> tuple[MissionItem, ...]:
+        """The stored mission in MAVLink numbering, as this ground station numbers it."""
+        offset = self._offset_for(partner)
         stored = self.ctx.core.mission.items()
-        items = tuple(replace(item, seq=i + self._offset) for i, item in enumerate(stored))
-        if self._offset:
+        items = tuple(replace(item, seq=i + offset) for i, item in enumerate(stored))
+        if offset:
             home = self.ctx.core.snapshot().home or (0.0, 0.0)
-            items = (MissionItem(seq=0, frame=3, command=MAV_CMD_NAV_WAYPOINT, x=home[0], y=home[1]),) + items
+            items = (MissionItem(seq=0, frame=0, command=MAV_CMD_NAV_WAYPOINT, x=home[0], y=home[1]),) + items
         return items
 
     def _item_message(self, partner: tuple[int, int], item: MissionItem, mission_type: int) -> Any:
-        current = item.seq == self.ctx.core.snapshot().mission_current + self._offset
+        current = item.seq == self.ctx.core.snapshot().mission_current + self._offset_for(partner)
         return self.ctx.mav.mission_item_int_encode(
             partner[0], partner[1], item.seq, item.frame, item.command, int(current), int(item.autocontinue),
             item.param1, item.param2, item.param3, item.param4, _to_wire(item.x, item.frame),
@@ -195,7 +205,12 @@ class MissionService:
         if len(upload.items) < upload.count:
             return [self._request(upload, t)]
         self._upload = None
-        kept = [item for item in upload.items if item.seq >= self._offset]   # drop home (rover item 0)
+        first = upload.items[0]
+        has_home = bool(self._offset) and first.command == MAV_CMD_NAV_WAYPOINT and (
+            first.frame in HOME_FRAMES or (first.x == 0.0 and first.y == 0.0))
+        if self._offset:
+            (self._without_home.discard if has_home else self._without_home.add)(partner)
+        kept = upload.items[1:] if has_home else upload.items
         renumbered = [replace(item, seq=i) for i, item in enumerate(kept)]
         return self._finish(partner, peer, upload.mission_type, self.ctx.core.mission.replace(renumbered),
                             upload.count - 1)
@@ -221,7 +236,8 @@ class MissionService:
         out = [self._ack(partner, peer, code, mission_type)]
         if change.result is not MissionResult.ACCEPTED:
             # The store counts from the first waypoint; say which MAVLink item that is when home is item 0.
-            where = f" (MAVLink item {change.item + self._offset})" if self._offset and change.item is not None else ""
+            offset = self._offset_for(partner)
+            where = f" (MAVLink item {change.item + offset})" if offset and change.item is not None else ""
             out += self.ctx.statustext(f"Mission refused: {change.reason}{where}", SEVERITY_WARNING, peer)
         return out
 
@@ -235,7 +251,7 @@ class MissionService:
         if mission_type != m.MAV_MISSION_TYPE_MISSION:
             return [self._ack(partner, peer, m.MAV_MISSION_UNSUPPORTED, mission_type)]
         self._upload = None
-        download = _Download(partner, peer, mission_type, self._wire_items())
+        download = _Download(partner, peer, mission_type, self._wire_items(partner))
         self._download = download
         return [self._send_count(download, t)]
 
@@ -260,7 +276,7 @@ class MissionService:
             download.retries = 0
             download.deadline = t + REQUEST_TIMEOUT_S
         else:
-            items = self._wire_items()  # a request outside a list transfer is served from the store
+            items = self._wire_items(partner)  # a request outside a list transfer is served from the store
         if not 0 <= msg.seq < len(items):
             return [self._ack(partner, peer, m.MAV_MISSION_INVALID_SEQUENCE, mission_type)]
         return [Outgoing(self._item_message(partner, items[msg.seq], mission_type), peer)]

@@ -27,10 +27,11 @@ def _pids_in_session(session_id: int) -> list[int]:
 class SitlProcess:
     """`seaslug sitl` in its own session, so every process it starts can be found afterwards."""
 
-    def __init__(self, tmp_path: Path, *extra_args: str):
+    def __init__(self, tmp_path: Path, *extra_args: str, config: str = ""):
         self.log_path = tmp_path / "sitl.log"
         self.tmp_path = tmp_path
         self.extra_args = extra_args
+        self.extra_config = config  # more TOML sections, e.g. [mavlink] endpoints
         self.proc: subprocess.Popen | None = None
 
     def __enter__(self) -> "SitlProcess":
@@ -41,6 +42,7 @@ class SitlProcess:
             f'mission_storage = "{self.tmp_path / "mission.json"}"\n'
             "[log]\n"
             f'directory = "{self.tmp_path / "logs"}"\n'
+            + self.extra_config
         )
         self._log = open(self.log_path, "wb")
         self.proc = subprocess.Popen(

@@ -28,7 +28,7 @@ def free_udp_port() -> int:
 
 
 def raw_waypoint(seq: int, lat: float, lon: float) -> MissionItem:
-    return MissionItem(seq=seq, frame=3, command=16, current=int(seq == 0), autocontinue=1, param1=0.0, param2=0.0,
+    return MissionItem(seq=seq, frame=0 if seq == 0 else 3, command=16, current=int(seq == 0), autocontinue=1, param1=0.0, param2=0.0,
                        param3=0.0, param4=math.nan, x=round(lat * 1e7), y=round(lon * 1e7), z=0.0, mission_type=0)
 
 

@@ -291,3 +291,27 @@ def test_home_only_plan_is_requested_then_clears_the_mission():
     assert [r.seq for r in h.gcs.received("MISSION_REQUEST_INT")] == [0]
     h.send(waypoint(h.gcs, 0, 36.9, -122.0, frame=0))
     assert h.gcs.received("MISSION_ACK")[-1].type == mavlink.MAV_MISSION_ACCEPTED and core.mission.items() == ()
+
+
+def test_an_upload_without_a_home_item_keeps_its_first_waypoint_in_the_rover_profile():
+    """MAVSDK's mission plugin numbers from the first waypoint (relative altitude), unlike QGC."""
+    gs = GroundStation("mavsdk", sysid=245, compid=190)
+    core, h = make("rover", 200, gs)
+    result, _ = upload(h, [waypoint(gs, i, 36.96 + i * 1e-4, -122.0, frame=3) for i in range(4)])
+    assert result == mavlink.MAV_MISSION_ACCEPTED
+    assert [item.x for item in core.mission.items()] == pytest.approx([36.96 + i * 1e-4 for i in range(4)])
+    items, _ = download(h)
+    assert len(items) == 4 and items[0].x == round((36.96) * 1e7)      # no home item for this station
+    result, _ = upload(h, plan(gs, 2))                                   # a home item again: dropped
+    assert result == mavlink.MAV_MISSION_ACCEPTED and len(core.mission.items()) == 2
+    items, _ = download(h)
+    assert len(items) == 3 and items[0].frame == mavlink.MAV_FRAME_GLOBAL
+
+
+def test_mavsdk_clear_mission_home_only_plan_at_zero_zero_clears():
+    gs = GroundStation("mavsdk", sysid=245, compid=190)
+    core, h = make("rover", 200, gs)
+    assert upload(h, plan(gs, 3))[0] == mavlink.MAV_MISSION_ACCEPTED
+    result, _ = upload(h, [waypoint(gs, 0, 0.0, 0.0, frame=3)])
+    assert result == mavlink.MAV_MISSION_ACCEPTED and core.mission.items() == ()
+
