@@ -58,6 +58,7 @@ class RudderNode:
                                    enabled=1, calibrated=0, calibrating=0, starboard_limit_hit=0, port_limit_hit=0)
         self._stall_timer = 0.0
         self._stall_reference = 0.0
+        self._stall_direction = 0.0
         self.latest_order_rad = 0.0
 
     # --- commands from the bus -------------------------------------------------------------------
@@ -97,9 +98,10 @@ class RudderNode:
             return -2.0 * RUDDER_LIMIT_RAD
         return 0.0
 
-    def _restart_stall_check(self) -> None:
+    def _restart_stall_check(self, direction: float = 0.0) -> None:
         self._stall_timer = 0.0
         self._stall_reference = self.actuator.angle_rad
+        self._stall_direction = direction
 
     def step(self, dt: float) -> None:
         actuator = self.actuator
@@ -128,21 +130,24 @@ class RudderNode:
             self.calibrated = True              # from now on it follows the last order it heard
 
     def _check_stall(self, dt: float) -> None:
+        """The window only counts while the node drives one way the whole time; a new direction or
+        reaching the order restarts it."""
         a = self.actuator
         error = a.delayed_order_rad - a.angle_rad
         if abs(error) <= BANG_BANG_THRESHOLD_RAD or not self.driving_allowed:
-            if self._stall_timer:
+            if self._stall_timer or self._stall_direction:
                 self._restart_stall_check()
-            else:
-                self._stall_reference = a.angle_rad
             return
+        direction = 1.0 if error > 0.0 else -1.0
+        if direction != self._stall_direction:
+            self._restart_stall_check(direction)
         self._stall_timer += dt
         if self._stall_timer + 1e-9 >= STALL_CHECK_S:
-            moved = (a.angle_rad - self._stall_reference) * math.copysign(1.0, error)
+            moved = (a.angle_rad - self._stall_reference) * direction
             if moved < STALL_MIN_MOVE_RAD:
                 self.motor_inoperable = True
                 self.calibration = Calibration.NONE
-            self._restart_stall_check()
+            self._restart_stall_check(direction)
 
     # --- frames ----------------------------------------------------------------------------------
     @property

@@ -121,3 +121,13 @@ def test_order_on_the_bus_moves_the_blade_after_0_08_s_at_25_78_deg_per_s():
     assert math.degrees(angles[first_move + 99]) == pytest.approx(-25.78)
     reported = run.last("PGN127245").fields["position"]
     assert reported == pytest.approx(math.radians(-30), abs=1e-4)
+
+
+def test_a_healthy_rudder_chasing_busy_orders_never_reports_a_stall():
+    import random
+    rng = random.Random(4)
+    run = Run(Plant(PlantConfig(rudder_calibrated=True)))
+    for _ in range(600):               # a new order every 0.1 s, often reversing, for 60 s
+        run.run_for(0.1, rudder_order(rng.uniform(-0.5, 0.5)))
+    assert not any(d.fields["errors"] for d in run.messages["NODE_STATUS"] if d.fields["node_id"] == RUDDER)
+    assert run.plant.rudder_node.power_state == "driving"
