@@ -45,7 +45,7 @@ def format_summary(summary: dict) -> str:
 
     return "\n".join([
         f"mission {summary['mission']}: waypoints reached {summary['waypoints_reached']}/{summary['waypoints_total']}"
-        f"{'' if summary['completed'] else ' (mission not complete)'}",
+        f"{'' if summary['completed'] else ' (mission not complete: ' + summary['ended'] + ')'}",
         f"crosstrack after acquisition ({m('acquired_s')} s): mean {m('crosstrack.mean')} m, std {m('crosstrack.std')} m, "
         f"p95 {m('crosstrack.p95')} m, max {m('crosstrack.max')} m, "
         f"within 2.0 m {100 * summary['crosstrack.within_2m']:.1f} %",

@@ -22,7 +22,7 @@ from autopilot.api import EventKind, MissionItem, Mode
 from evaluation.core_driver import CoreDriver
 from evaluation.datalogger import Datalogger
 from evaluation.lockstep import Lockstep
-from evaluation.track import NO_LEG, TrackRecord, make_record
+from evaluation.track import ENDED_COMPLETE, ENDED_HORIZON, NO_LEG, TrackRecord, make_record
 from sim.config import DEFAULT_START_LAT, DEFAULT_START_LON
 from survey import geodesy
 from survey.formats import load_mission
@@ -178,31 +178,35 @@ def _fly(plant, core, driver, logger, name, waypoints_ne, horizon, progress, wal
     vessel = plant.vessel
     north, east, leg = [], [], []
     switches: list[tuple[float, float, float]] = []
-    steering_to, in_auto, completed = NO_LEG, False, False
+    steering_to, in_auto, ended = NO_LEG, False, ""
     seen_events = len(lock.events)
     next_progress = 60.0
     energy_start = _energy_wh(plant.truth)
     mission_time = 0.0
-    while not completed and mission_time < horizon:
+    while not ended:
         mission_time = step() - t0
         for event in lock.events[seen_events:]:  # the first step brings the mode change and waypoint 0
             if event.kind is EventKind.MISSION_CURRENT:
                 steering_to = event.data["seq"]
             elif event.kind is EventKind.MODE_CHANGED:
                 in_auto = event.data["mode"] == Mode.AUTO.value
+                if event.data["mode"] == Mode.FAULT.value:  # left only via Manual: the run is over
+                    ended = f"fault: {event.text}"
             elif event.kind is EventKind.WAYPOINT_REACHED:
                 switches.append((mission_time, vessel.north_m, vessel.east_m))
             elif event.kind is EventKind.MISSION_COMPLETE:
-                completed = True
+                ended = ENDED_COMPLETE
         seen_events = len(lock.events)
         north.append(vessel.north_m)
         east.append(vessel.east_m)
         leg.append(steering_to if in_auto else NO_LEG)
+        if not ended and mission_time >= horizon:
+            ended = ENDED_HORIZON
         if progress is not None and mission_time >= next_progress:
             progress(mission_time, horizon)
             next_progress += 60.0
     return make_record(name, np.arange(len(north)) * PERIOD_S, north, east, leg, (0.0, 0.0), waypoints_ne,
-                       switches, energy_wh=_energy_wh(plant.truth) - energy_start, completed=completed,
+                       switches, energy_wh=_energy_wh(plant.truth) - energy_start, ended=ended,
                        wall_s=time.perf_counter() - wall_start, simulated_s=lock.tick * PERIOD_S)
 
 

@@ -10,6 +10,8 @@ import numpy as np
 from evaluation.crosstrack import acquisition_index, crosstrack_stats, mission_legs, track_crosstrack
 
 NO_LEG = -1
+ENDED_COMPLETE = "mission complete"
+ENDED_HORIZON = "horizon reached"
 
 
 @dataclass(frozen=True)
@@ -24,7 +26,7 @@ class TrackRecord:
     waypoints_ne: list[tuple[float, float]]
     switches: list[tuple[float, float, float]]  # (t, north, east) where each waypoint was reached
     energy_wh: float              # drawn from the batteries during the run
-    completed: bool               # the mission reported complete (else the horizon ended it)
+    ended: str                    # ENDED_COMPLETE, ENDED_HORIZON or "fault: <the core's reason>"
     wall_s: float                 # wall-clock time the run took
     simulated_s: float            # simulated time of the whole run, the wait for a fix included
 
@@ -62,14 +64,15 @@ class TrackRecord:
             "energy_wh": self.energy_wh,
             "waypoints_reached": len(self.switches),
             "waypoints_total": len(self.waypoints_ne),
-            "completed": self.completed,
+            "completed": self.ended == ENDED_COMPLETE,
+            "ended": self.ended,
             "speedup": self.simulated_s / self.wall_s if self.wall_s > 0 else math.nan,
         }
 
 
 def make_record(mission: str, t: Sequence[float], north: Sequence[float], east: Sequence[float],
                 leg: Sequence[int], start_ne: tuple[float, float], waypoints_ne: list[tuple[float, float]],
-                switches: list[tuple[float, float, float]], energy_wh: float, completed: bool,
+                switches: list[tuple[float, float, float]], energy_wh: float, ended: str,
                 wall_s: float, simulated_s: float) -> TrackRecord:
     """A record from per-tick samples; `leg` is the waypoint index steered to (out of range = NO_LEG)."""
     legs = np.asarray(leg, dtype=int)
@@ -77,4 +80,4 @@ def make_record(mission: str, t: Sequence[float], north: Sequence[float], east: 
     north_a, east_a = np.asarray(north, dtype=float), np.asarray(east, dtype=float)
     errors = track_crosstrack(mission_legs(start_ne, waypoints_ne), legs, north_a, east_a)
     return TrackRecord(mission, np.asarray(t, dtype=float), north_a, east_a, legs, errors, start_ne,
-                       list(waypoints_ne), list(switches), energy_wh, completed, wall_s, simulated_s)
+                       list(waypoints_ne), list(switches), energy_wh, ended, wall_s, simulated_s)

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from evaluation.plots import plot_all
-from evaluation.track import NO_LEG, make_record
+from evaluation.track import ENDED_COMPLETE, NO_LEG, make_record
 
 
 def l_shaped_run(offset_m: float = 0.5):
@@ -17,7 +17,7 @@ def l_shaped_run(offset_m: float = 0.5):
     t, north, east, leg = zip(*samples)
     switches = [(99.0, offset_m, -1.0), (199.0, 99.0, -offset_m)]
     return make_record("synthetic", t, north, east, leg, (0.0, -100.0), [(0.0, 0.0), (100.0, 0.0)], switches,
-                       energy_wh=12.5, completed=True, wall_s=2.0, simulated_s=220.0)
+                       energy_wh=12.5, ended=ENDED_COMPLETE, wall_s=2.0, simulated_s=220.0)
 
 
 def test_summary_has_the_issue_keys_and_values():
