@@ -246,7 +246,10 @@ class AutopilotCore:
                                         self.estop_latched, self.rudder_cmd, self.throttle_cmd)
         if triggers != self.active_triggers:
             for name in sorted(triggers - self.active_triggers):
-                self._event(t, EventKind.FAULT_TRIGGERED, f"Fault trigger: {name}", SEVERITY_CRITICAL, trigger=name)
+                # critical only where it stops the boat; e.g. "gps bad" before the first fix in Manual is not
+                faults_now = self.mode.is_autopilot_mode or name in ANY_MODE_TRIGGERS
+                self._event(t, EventKind.FAULT_TRIGGERED, f"Fault trigger: {name}",
+                            SEVERITY_CRITICAL if faults_now else SEVERITY_WARNING, trigger=name)
             for name in sorted(self.active_triggers - triggers):
                 self._event(t, EventKind.FAULT_CLEARED, f"Fault cleared: {name}", SEVERITY_NOTICE, trigger=name)
             self.active_triggers = triggers
