@@ -13,6 +13,7 @@ way (Manual, then Auto) once the fault is gone.
 from __future__ import annotations
 
 import argparse
+import collections
 import enum
 import functools
 import math
@@ -96,7 +97,8 @@ class Observation:
 class CampaignRun:
     """A booted boat with its services and a scripted ground station over an optional lossy radio."""
 
-    def __init__(self, base: Lockstep, radio: LossModel | None = None, seed: int = 0) -> None:
+    def __init__(self, base: Lockstep, radio: LossModel | None = None, seed: int = 0,
+                 keep_texts: int | None = None, clock: Callable[[], float] | None = None) -> None:
         base = fork(base)
         self.plant, self.core, self.dt = base.plant, base.core, base.dt
         self.tick, self.t = base.tick, base.t
@@ -108,8 +110,12 @@ class CampaignRun:
         self.flood = False
         self.acked: bool | None = None                   # set by scripts that send a command
         self.fault_t = math.nan                          # when the fault began (scripts may move it)
-        self.statustexts: list[tuple[float, str]] = []
-        self.received: list[tuple[float, object]] = []   # every message that reached the GCS
+        self.statustexts: collections.deque[tuple[float, str]] = collections.deque(maxlen=keep_texts)
+        self.statustext_count = 0
+        self.acks: collections.Counter[int] = collections.Counter()  # COMMAND_ACKs received, by command
+        self.clock = clock                               # wall clock for `compute_s` (soak figures)
+        self.compute_s = 0.0                             # last step's autopilot time (core + services)
+        self.after_step: Callable[[], None] | None = None  # called after every step (soak statistics)
         self._up: list[tuple[float, object]] = []        # (deliver at, msg) held by a radio stall
         self._down: list[tuple[float, object]] = []
         self._chunks: dict[int, list[bytes]] = {}
@@ -146,19 +152,24 @@ class CampaignRun:
         for item in outgoing:
             self._through_radio(DOWN, item.msg, self._down)
         for msg in self._due(self._down):
-            self.received.append((self.t, msg))
             if msg.get_type() == "STATUSTEXT":
                 self._statustext(msg)
+            elif msg.get_type() == "COMMAND_ACK":
+                self.acks[msg.command] += 1
 
     def _statustext(self, msg) -> None:
         text = msg.text.encode() if isinstance(msg.text, str) else bytes(msg.text)
         if msg.id == 0:
-            self.statustexts.append((self.t, text.decode(errors="replace")))
+            self._add_text(text)
             return
         chunks = self._chunks.setdefault(msg.id, [])
         chunks.append(text)
         if len(text) < 50:
-            self.statustexts.append((self.t, b"".join(self._chunks.pop(msg.id)).decode(errors="replace")))
+            self._add_text(b"".join(self._chunks.pop(msg.id)))
+
+    def _add_text(self, text: bytes) -> None:
+        self.statustexts.append((self.t, text.decode(errors="replace")))
+        self.statustext_count += 1
 
     # --- lockstep ---
     def step(self) -> None:
@@ -169,13 +180,18 @@ class CampaignRun:
         if self.heartbeats and t >= self._next_heartbeat:
             self.send(MAV.MAVLink_heartbeat_message(MAV.MAV_TYPE_GCS, MAV.MAV_AUTOPILOT_INVALID, 0, 0, 0, 3))
             self._next_heartbeat = t + HEARTBEAT_PERIOD_S
+        started = self.clock() if self.clock is not None else 0.0
         outgoing = []
         for msg in self._due(self._up):
             outgoing += self.services.handle(t, msg, GCS_PEER)
         self.to_plant = self.core.step(t, frames)
         outgoing += self.services.tick(t)
+        if self.clock is not None:
+            self.compute_s = self.clock() - started
         self._to_gcs(outgoing)
         self.tick += 1
+        if self.after_step is not None:
+            self.after_step()
 
     def run_for(self, seconds: float, until: Callable[[], bool] | None = None) -> None:
         end = self.tick + round(seconds / self.dt)
@@ -201,13 +217,13 @@ class CampaignRun:
     def command(self, command: int, *params: float, timeout: float = 20.0) -> bool:
         """COMMAND_LONG, re-sent every second until its COMMAND_ACK arrives; was it acknowledged?"""
         params = tuple(params) + (0.0,) * (7 - len(params))
-        seen = len(self.received)
+        acked = self.acks[command]
         deadline = self.tick + round(timeout / self.dt)
         while self.tick < deadline:
             self.send(MAV.MAVLink_command_long_message(1, 1, command, 0, *params))
             for _ in range(round(COMMAND_RETRY_S / self.dt)):
                 self.step()
-                if any(m.get_type() == "COMMAND_ACK" and m.command == command for _, m in self.received[seen:]):
+                if self.acks[command] > acked:
                     return True
         return False
 
@@ -410,7 +426,7 @@ def run_scenario(scenario: Scenario, seed: int = 1) -> Observation:
     refused_before = sum(run.core.decoder.rejected.values())
     scenario.script(run)
     inject_t = run.fault_t
-    reports = [(t - inject_t, text) for t, text in run.statustexts[seen:] if t >= inject_t]
+    reports = [(t - inject_t, text) for t, text in list(run.statustexts)[seen:] if t >= inject_t]
     snap = run.core.snapshot()
     observation = Observation(snap.mode, run.rudder(), run.propeller(), reports, None, False, run.acked,
                               sum(run.core.decoder.rejected.values()) - refused_before)
@@ -425,7 +441,7 @@ def run_scenario(scenario: Scenario, seed: int = 1) -> Observation:
     if run.core.snapshot().mode is not Mode.AUTO and scenario.expect.recovers:
         run.request_mode(Mode.AUTO)
     run.run_for(2.0)
-    observation.reports = [(t - inject_t, text) for t, text in run.statustexts[seen:] if t >= inject_t]
+    observation.reports = [(t - inject_t, text) for t, text in list(run.statustexts)[seen:] if t >= inject_t]
     observation.recovered = run.core.snapshot().mode is Mode.AUTO
     return observation
 
