@@ -104,6 +104,8 @@ class JournalPlayer:
             if name in self._skip_params:
                 return
             self._note(t, f"param {name}", self.core.params.set(name, msg.param_value, Mode.MANUAL))
+        elif kind in ("MISSION_COUNT", "MISSION_ITEM_INT") and msg.mission_type != MAV_MISSION_TYPE_MISSION:
+            return  # fences and rally points are not the core's mission
         elif kind == "MISSION_COUNT":
             self._upload, self._expected = [], msg.count
             if msg.count == 0:

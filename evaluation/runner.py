@@ -5,8 +5,8 @@ them and returns actuator frames, which the plant consumes on the next tick. Tim
 the wall clock is read only to report the speed-up.
 
 The boat starts at the mission's start pose at rest, waits for the autopilot's position fix, is armed
-and put in Auto on the mission (mission time 0), and runs until the core reports the mission complete
-or `horizon_s` of mission time has passed.
+and put in Auto on the mission (mission time 0), and runs until the core reports the mission complete,
+the core goes to Fault, or `horizon_s` of mission time has passed.
 """
 from __future__ import annotations
 
@@ -32,7 +32,7 @@ from survey.thesis_missions import THESIS_MISSION_NAMES, thesis_mission, thesis_
 PERIOD_S = 0.01                 # the 100 Hz control loop
 GCS_HEARTBEAT_TICKS = 100       # the ground station's 1 Hz heartbeat keeps the core out of "gcs silent"
 FIX_TIMEOUT_S = 120.0           # not started by then (no fix, start refused): the run fails, not waits forever
-SLOWEST_EXPECTED_MPS = 0.5      # default horizon: the whole path at this speed, plus the fix wait
+SLOWEST_EXPECTED_MPS = 0.5      # default horizon: the whole path (approach included) at this speed
 LOCKSTEP_EPOCH_S = 1_427_475_600.0  # 2015-03-27 17:00 UTC, the first trapezoid day: stamps lockstep logs
 
 
@@ -105,7 +105,7 @@ def make_plant(spec: EvaluationSpec, start: StartPoint):
     config = PlantConfig(start_lat_deg=start.lat, start_lon_deg=start.lon,
                          start_heading_rad=math.radians(start.heading_deg), sea_state=spec.sea_state,
                          current_north_mps=spec.current_ne[0], current_east_mps=spec.current_ne[1],
-                         rudder_calibrated=True)
+                         rudder_calibrated=True)  # as after the pre-launch calibration the thesis' runs had
     return Plant(config, seed=spec.seed)
 
 
