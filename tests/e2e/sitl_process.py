@@ -3,10 +3,17 @@ from __future__ import annotations
 
 import os
 import signal
+import socket
 import subprocess
 import sys
 import time
 from pathlib import Path
+
+
+def free_port(kind: int = socket.SOCK_DGRAM) -> int:
+    with socket.socket(socket.AF_INET, kind) as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
 
 
 def _pids_in_session(session_id: int) -> list[int]:
@@ -42,6 +49,8 @@ class SitlProcess:
             f'mission_storage = "{self.tmp_path / "mission.json"}"\n'
             "[log]\n"
             f'directory = "{self.tmp_path / "logs"}"\n'
+            # a private CAN hub port, so a SITL someone else runs on this machine cannot interfere
+            f"[sitl]\ncan_hub_port = {free_port(socket.SOCK_STREAM)}\n"
             + self.extra_config
         )
         self._log = open(self.log_path, "wb")

@@ -2,22 +2,15 @@
 from __future__ import annotations
 
 import asyncio
-import socket
 import threading
 import time
 
 import mavlink_dialect
 from gcs_bridge.lossy_proxy import LossyUdpProxy
-from sitl_process import SitlProcess
+from sitl_process import SitlProcess, free_port
 
 mavutil = mavlink_dialect.mavutil()
 mavlink = mavlink_dialect.mavlink()
-
-
-def _free_udp_port() -> int:
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as probe:
-        probe.bind(("127.0.0.1", 0))
-        return probe.getsockname()[1]
 
 
 def _heartbeat(gcs) -> None:
@@ -95,7 +88,7 @@ class ProxyThread:
 
 
 def test_parameters_and_a_100_waypoint_mission_cross_a_lossy_link(tmp_path):
-    boat_port = _free_udp_port()
+    boat_port = free_port()
     config = f'[mavlink]\nendpoints = ["udpin:127.0.0.1:{boat_port}"]\n'
     with SitlProcess(tmp_path, config=config) as sitl, ProxyThread(boat_port, 0.10, seed=11) as proxy:
         gcs = mavutil.mavlink_connection(f"udpout:127.0.0.1:{proxy.port}", source_system=255,

@@ -1,4 +1,4 @@
-"""MAVSDK, the design's scripting library, against the running SITL on its default port (UDP 14540)."""
+"""MAVSDK, the design's scripting library, against the running SITL (on a private port, as MAVSDK's 14540 would be)."""
 from __future__ import annotations
 
 import asyncio
@@ -11,7 +11,7 @@ from mavsdk.asyncio.plugins.mission import MissionAsync, MissionItem, MissionPla
 from mavsdk.asyncio.plugins.mission_raw import MissionItem as RawItem, MissionRawAsync
 from mavsdk.asyncio.plugins.param import ParamAsync
 from mavsdk.asyncio.plugins.telemetry import FlightMode, TelemetryAsync
-from sitl_process import SitlProcess
+from sitl_process import SitlProcess, free_port
 
 START_LAT, START_LON = 36.9639, -122.0023  # near the plant's default start (thesis SITL origin)
 
@@ -32,14 +32,17 @@ def _raw_waypoint(seq: int, lat: float, lon: float) -> RawItem:
 
 @pytest.fixture(scope="module")
 def sitl(tmp_path_factory):
-    with SitlProcess(tmp_path_factory.mktemp("mavsdk-sitl"), "--gps-startup", "1") as process:
+    port = free_port()
+    endpoints = f'[mavlink]\nendpoints = ["udpout:127.0.0.1:{port}"]\n'
+    with SitlProcess(tmp_path_factory.mktemp("mavsdk-sitl"), "--gps-startup", "1", config=endpoints) as process:
+        process.url = f"udpin://127.0.0.1:{port}"
         yield process
 
 
 async def test_mavsdk_reads_position_and_heading_and_round_trips_missions(sitl):
     config = Configuration.create_with_component_type(ComponentType.GROUND_STATION)
     async with Mavsdk(config) as mavsdk:
-        await mavsdk.add_any_connection("udpin://127.0.0.1:14540")
+        await mavsdk.add_any_connection(sitl.url)
         system = await mavsdk.first_autopilot(timeout_s=30.0)
         assert system is not None, sitl.log()
         telemetry = TelemetryAsync(system)
@@ -71,7 +74,7 @@ async def test_mavsdk_reads_position_and_heading_and_round_trips_missions(sitl):
 async def test_mavsdk_sets_parameters_arms_changes_mode_and_returns(sitl):
     config = Configuration.create_with_component_type(ComponentType.GROUND_STATION)
     async with Mavsdk(config) as mavsdk:
-        await mavsdk.add_any_connection("udpin://127.0.0.1:14540")
+        await mavsdk.add_any_connection(sitl.url)
         system = await mavsdk.first_autopilot(timeout_s=30.0)
         assert system is not None, sitl.log()
         params = ParamAsync(system)
