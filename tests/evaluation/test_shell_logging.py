@@ -58,15 +58,35 @@ async def run_shell_for(seconds: float, directory) -> tuple[Datalogger, int]:
     return logger, sent
 
 
-def test_the_shell_log_holds_every_tick_frame_message_and_parameter(tmp_path):
-    logger, frames_sent = asyncio.run(run_shell_for(1.5, tmp_path))
-    assert logger.status().error is None
-    conn = mavlink_dialect.mavutil().mavlink_connection(str(logger.path), dialect=mavlink_dialect.DIALECT_NAME)
+def count_records(path) -> dict[str, int]:
+    conn = mavlink_dialect.mavutil().mavlink_connection(str(path), dialect=mavlink_dialect.DIALECT_NAME)
     counts: dict[str, int] = {}
     while (msg := conn.recv_match()) is not None:
         counts[msg.get_type()] = counts.get(msg.get_type(), 0) + 1
     conn.close()
+    return counts
+
+
+def test_the_shell_log_holds_every_tick_frame_message_and_parameter(tmp_path):
+    logger, frames_sent = asyncio.run(run_shell_for(1.5, tmp_path))
+    assert logger.status().error is None
+    counts = count_records(logger.path)
     assert counts["CONTROLLER_DATA"] >= 100             # one per step of the 100 Hz loop
     assert 0 < counts["CAN_FRAME"] <= frames_sent       # what reached the core over the bus
     assert counts["PARAM_VALUE"] == len(ParameterStore().specs())  # the whole table at start, no change after
     assert counts["HEARTBEAT"] >= 1                     # the services' own traffic, sent over the link
+
+
+def test_a_real_time_log_replays_at_its_recorded_times(tmp_path):
+    import numpy as np
+
+    from evaluation.replay import replay
+
+    logger, _frames_sent = asyncio.run(run_shell_for(1.0, tmp_path))
+    result = replay(logger.path)
+    assert result.t.size == count_records(logger.path)["CONTROLLER_DATA"]  # every recorded tick replayed
+    assert np.all(np.diff(result.t) > 0)
+    off_grid = np.abs(result.t / 0.01 - np.round(result.t / 0.01)) > 1e-3
+    assert off_grid.any()  # shell ticks are not on the 10 ms grid; replay keeps their own times
+    assert result.refusals == []
+
