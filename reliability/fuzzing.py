@@ -200,3 +200,62 @@ def accepted_in(outgoing) -> bool:
     return any((item.msg.get_type() == "COMMAND_ACK" and item.msg.result in ACCEPTED_RESULTS)
                or (item.msg.get_type() == "MISSION_ACK" and item.msg.type == MAV.MAV_MISSION_ACCEPTED)
                for item in outgoing)
+
+
+# ------------------------------------------------------------------------------ properties (targets)
+GCS_PEER = ("udpin:127.0.0.1:14550", ("127.0.0.1", 40000))
+
+
+def feed_messages(core, services, messages) -> list[str]:
+    """Hand each message to the services (a tick after each); a refused one must change nothing.
+    Returns the refusals seen (for statistics)."""
+    t, refusals = core.t, []
+    for msg in messages:
+        t += 0.01
+        before = BoatState.of(core)
+        out = services.handle(t, msg, GCS_PEER)
+        refused = refusals_in(out)
+        if refused and not accepted_in(out):
+            refusals.append(f"refused {msg.get_type()}")
+            assert BoatState.of(core) == before, f"{msg} was refused ({refused}) but changed the boat"
+        services.tick(t)
+    return refusals
+
+
+def packed_and_parsed(msg, source_system: int = 255, source_component: int = 190):
+    return MAV.MAVLink(None).parse_buffer(msg.pack(MAV.MAVLink(None, source_system, source_component)))[0]
+
+
+def upload_mission(core, services, items: list[dict]) -> int:
+    """MISSION_COUNT, then every item; all or nothing. Returns the MISSION_ACK result."""
+    before = core.mission.items()
+    t = core.t
+    out = services.handle(t, packed_and_parsed(MAV.MAVLink_mission_count_message(1, 1, len(items), 0)), GCS_PEER)
+    for seq, f in enumerate(items):
+        t += 0.01
+        item = MAV.MAVLink_mission_item_int_message(1, 1, seq, f["frame"], f["command"], 0, 1, f["param1"],
+                                                    f["param2"], f["param3"], f["param4"], f["x"], f["y"], f["z"], 0)
+        out = services.handle(t, packed_and_parsed(item), GCS_PEER)
+    acks = [o.msg for o in out if o.msg.get_type() == "MISSION_ACK"]
+    assert len(acks) == 1, f"expected one MISSION_ACK at the end, got {acks}"
+    stored = core.mission.items()
+    if acks[0].type == MAV.MAV_MISSION_ACCEPTED:
+        sent = [(f["command"], f["frame"]) for f in items]
+        # rover profile: item 0 is dropped when it is a home item, else kept (ground stations differ)
+        assert [(i.command, i.frame) for i in stored] in (sent[1:], sent), "accepted mission differs from the upload"
+    else:
+        assert stored == before, "a refused upload changed the stored mission"
+    return acks[0].type
+
+
+def step_core_with(core, batches) -> None:
+    """Garbage on the bus may change the mode (a frame can look like an e-stop) but never the mission or
+    the parameters, and never raises."""
+    before = BoatState.of(core)
+    t = core.t
+    for batch in batches:
+        t += 0.01
+        core.step(t, batch)
+        assert core.snapshot().mode in Mode
+    after = BoatState.of(core)
+    assert (after.mission, after.params) == (before.mission, before.params)

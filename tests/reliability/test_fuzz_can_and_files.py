@@ -13,7 +13,7 @@ from hypothesis import HealthCheck, example, given, settings, strategies as st
 from autopilot.api import Mode
 from autopilot.core import AutopilotCore
 from canbus.frames import BusDecoder
-from reliability.fuzzing import CUSTOM_IDS, BoatState, can_frame
+from reliability.fuzzing import CUSTOM_IDS, can_frame, step_core_with
 from reliability.sitl import booted_lockstep, lawnmower
 from seaslug.config import ConfigError, default_config_text, load_config
 from survey.formats import load_mission, parse_csv, parse_plan, parse_wpl
@@ -47,16 +47,7 @@ def _auto_lockstep():
 @FUZZ
 @given(st.lists(st.lists(can_frame(), max_size=20), min_size=1, max_size=30))
 def test_core_step_with_garbage_frames_never_raises_nor_touches_mission_or_params(batches):
-    core = AutopilotCore()
-    before = BoatState.of(core)
-    t = 0.0
-    for batch in batches:
-        t += 0.01
-        core.step(t, batch)
-        snap = core.snapshot()
-        assert snap.mode in Mode
-    after = BoatState.of(core)
-    assert (after.mission, after.params) == (before.mission, before.params)
+    step_core_with(AutopilotCore(), batches)
 
 
 def _malformed(frame) -> bool:

@@ -13,12 +13,12 @@ from autopilot.mavlink import MavlinkServices
 from gcs_bridge.endpoints import Endpoint
 from gcs_bridge.link import MavlinkLink
 from reliability.fuzzing import (
-    HANDLED_MESSAGES, MAV, BoatState, accepted_in, message_fields, mutated_wire, received_message, refusals_in,
+    GCS_PEER, HANDLED_MESSAGES, MAV, BoatState, feed_messages, message_fields, mutated_wire, packed_and_parsed,
+    received_message, upload_mission,
 )
 from reliability.sitl import booted_lockstep, lawnmower
 
 FUZZ = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-GCS = ("udpin:127.0.0.1:14550", ("127.0.0.1", 40000))
 
 
 @functools.cache
@@ -46,31 +46,19 @@ def _fresh_services(kind: str):
     return core, MavlinkServices(core)
 
 
-def _feed(core, services, messages):
-    t = core.t
-    for msg in messages:
-        t += 0.01
-        before = BoatState.of(core)
-        out = services.handle(t, msg, GCS)
-        refused = refusals_in(out)
-        if refused and not accepted_in(out):
-            event(f"refused {msg.get_type()}")
-            assert BoatState.of(core) == before, f"{msg} was refused ({refused}) but changed the boat"
-        services.tick(t)
-
-
 @FUZZ
 @given(kind=st.sampled_from(sorted(CORES)), messages=st.lists(received_message(), min_size=1, max_size=6))
 def test_random_messages_never_raise_and_refusals_change_nothing(kind, messages):
     core, services = _fresh_services(kind)
-    _feed(core, services, messages)
+    for refusal in feed_messages(core, services, messages):
+        event(refusal)
 
 
 @FUZZ
 @given(kind=st.sampled_from(sorted(CORES)), msg_type=st.sampled_from(HANDLED_MESSAGES), data=st.data())
 def test_every_handled_type_with_extreme_fields(kind, msg_type, data):
     core, services = _fresh_services(kind)
-    _feed(core, services, [data.draw(received_message(msg_type))])
+    feed_messages(core, services, [data.draw(received_message(msg_type))])
 
 
 @FUZZ
@@ -78,47 +66,23 @@ def test_every_handled_type_with_extreme_fields(kind, msg_type, data):
 def test_param_set_refused_by_the_table_leaves_every_parameter(kind, fields):
     core, services = _fresh_services(kind)
     fields.update(target_system=1, target_component=1)
-    msg = MAV.MAVLink_param_set_message(**fields)
-    parsed = MAV.MAVLink(None).parse_buffer(msg.pack(MAV.MAVLink(None, 255, 190)))[0]
+    parsed = packed_and_parsed(MAV.MAVLink_param_set_message(**fields))
     name = parsed.param_id
     before = BoatState.of(core)
     refusal = core.params.check(name, parsed.param_value, core.snapshot().mode)
-    services.handle(core.t, parsed, GCS)
+    services.handle(core.t, parsed, GCS_PEER)
     if refusal:
         assert BoatState.of(core).params == before.params, refusal
-
-
-def _item(seq, fields):
-    return MAV.MAVLink_mission_item_int_message(
-        1, 1, seq, fields["frame"], fields["command"], 0, 1, fields["param1"], fields["param2"], fields["param3"],
-        fields["param4"], fields["x"], fields["y"], fields["z"], 0)
-
-
-def _parsed(msg):
-    return MAV.MAVLink(None).parse_buffer(msg.pack(MAV.MAVLink(None, 255, 190)))[0]
 
 
 @FUZZ
 @given(kind=st.sampled_from(["fresh", "manual", "auto"]), items=st.lists(message_fields("MISSION_ITEM_INT"),
                                                                          min_size=1, max_size=5))
 def test_fuzzed_mission_upload_is_all_or_nothing(kind, items):
-    """MISSION_COUNT then every requested item (rover profile: item 0 is home); a refused upload leaves
+    """MISSION_COUNT then every requested item; a refused upload leaves
     the stored mission identical, an accepted one holds exactly what was sent."""
     core, services = _fresh_services(kind)
-    before = core.mission.items()
-    t = core.t
-    out = services.handle(t, _parsed(MAV.MAVLink_mission_count_message(1, 1, len(items), 0)), GCS)
-    for seq, fields in enumerate(items):
-        t += 0.01
-        out = services.handle(t, _parsed(_item(seq, fields)), GCS)
-    acks = [o.msg for o in out if o.msg.get_type() == "MISSION_ACK"]
-    assert len(acks) == 1
-    stored = core.mission.items()
-    event(f"upload in {kind}: MISSION_ACK {acks[0].type}")
-    if acks[0].type == MAV.MAV_MISSION_ACCEPTED:
-        assert [(i.command, i.frame) for i in stored] == [(f["command"], f["frame"]) for f in items[1:]]
-    else:
-        assert stored == before
+    event(f"upload in {kind}: MISSION_ACK {upload_mission(core, services, items)}")
 
 
 class MemoryEndpoint(Endpoint):
