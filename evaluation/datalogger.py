@@ -218,6 +218,8 @@ class Datalogger:
         """
         self._pending = [rest] if rest else []
         self._pending_bytes = len(rest)
+        if not rest:
+            self._pending_records = 0  # all written; only the fsync failed
         self._oldest_pending_t = self._last_t if rest else None  # retry once per FLUSH_INTERVAL_S
         if self._pending_bytes > MAX_PENDING_BYTES:
             self._drop_pending()
