@@ -421,7 +421,11 @@ class AutopilotCore:
             elif action.kind is ActionKind.SPEED:
                 self._apply_speed_item(t, action.item)
             elif action.kind is ActionKind.RETURN:
-                self._switch_mode(t, Mode.RETURN, f"Mission item {action.seq}: return to launch", SEVERITY_NOTICE)
+                going = self._switch_mode(t, Mode.RETURN, f"Mission item {action.seq}: return to launch",
+                                          SEVERITY_NOTICE)
+                if not going.accepted:
+                    self._switch_mode(t, Mode.HOLD, f"Mission item {action.seq}: cannot return "
+                                      f"({going.reason}); holding", SEVERITY_WARNING)
             elif action.kind is ActionKind.COMPLETE:
                 if action.loop:
                     self._event(t, EventKind.MISSION_COMPLETE, "Mission complete; starting over", SEVERITY_INFO,
