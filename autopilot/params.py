@@ -201,3 +201,9 @@ class ParameterStore:
                 f"{spec.units} | {kind} | {locked} | {spec.description} |"
             )
         return "\n".join(lines) + "\n"
+
+
+if __name__ == "__main__":  # regenerate the docs: python -m autopilot.params > autopilot/PARAMETERS.md
+    print("# SeaSlug autopilot parameters\n\nGenerated from `autopilot.params.PARAMETERS` by "
+          "`python -m autopilot.params`; do not edit by hand.\n")
+    print(ParameterStore().generate_markdown(), end="")

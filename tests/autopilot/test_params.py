@@ -94,3 +94,13 @@ def test_markdown_lists_every_parameter():
     text = ParameterStore().generate_markdown()
     for spec in PARAMETERS:
         assert f"`{spec.name}`" in text
+
+
+def test_parameter_docs_are_current():
+    import subprocess
+    import sys
+    from pathlib import Path
+    generated = subprocess.run([sys.executable, "-m", "autopilot.params"], capture_output=True, text=True,
+                               check=True).stdout
+    docs = Path(__file__).resolve().parents[2] / "autopilot" / "PARAMETERS.md"
+    assert docs.read_text() == generated, "run: python -m autopilot.params > autopilot/PARAMETERS.md"
