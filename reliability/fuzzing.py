@@ -6,6 +6,9 @@ unchanged. Shared by `tests/reliability/` (bounded) and `reliability/long_fuzz.p
 """
 from __future__ import annotations
 
+import asyncio
+import copy
+import functools
 import math
 import struct
 from dataclasses import dataclass
@@ -15,7 +18,11 @@ import can
 from hypothesis import strategies as st
 
 import mavlink_dialect
-from autopilot.api import Mode
+from autopilot.api import MissionResult, Mode
+from autopilot.core import AutopilotCore
+from autopilot.mavlink import MavlinkServices
+from gcs_bridge.endpoints import Endpoint
+from gcs_bridge.link import MavlinkLink
 from canbus.custom import database
 from canbus.n2k import SUPPORTED_PGNS, can_id
 
@@ -259,3 +266,69 @@ def step_core_with(core, batches) -> None:
         assert core.snapshot().mode in Mode
     after = BoatState.of(core)
     assert (after.mission, after.params) == (before.mission, before.params)
+
+
+# --------------------------------------------------------------------------- cores and the link to fuzz
+@functools.cache
+def _booted(auto: bool):
+    from reliability.sitl import booted_lockstep, lawnmower
+    lockstep = booted_lockstep()
+    if lockstep.upload_waypoints(lawnmower()).result is not MissionResult.ACCEPTED:
+        raise RuntimeError("the fuzz mission was refused")
+    if auto:
+        if not lockstep.start_mission().accepted:
+            raise RuntimeError("the fuzz mission did not start")
+        lockstep.run_for(5.0)
+    return lockstep.core
+
+
+CORE_KINDS = ("fresh", "manual", "auto")   # just built; booted with a mission in Manual; following it in Auto
+
+
+def core_and_services(kind: str):
+    """A core of `kind` (an independent copy each call) with its MAVLink services."""
+    core = AutopilotCore() if kind == "fresh" else copy.deepcopy(_booted(kind == "auto"))
+    return core, MavlinkServices(core)
+
+
+class MemoryEndpoint(Endpoint):
+    """An in-process endpoint: bytes handed to `receive` reach the link like datagrams from a socket."""
+
+    scheme = "memory"
+    datagrams = True
+
+    def __init__(self) -> None:
+        super().__init__("memory:fuzz")
+
+    async def _open(self) -> None:
+        return None
+
+    def send(self, frame: bytes, address=None) -> None:
+        return None   # the fuzzer does not listen to the boat
+
+    def peers(self) -> list:
+        return []
+
+    async def close(self) -> None:
+        return None
+
+    def receive(self, data: bytes) -> None:
+        self._received(data, ("127.0.0.1", 40000))
+
+
+HEARTBEAT_WIRE = bytes(MAV.MAVLink_heartbeat_message(6, 8, 0, 0, 4, 3).pack(MAV.MAVLink(None, 255, 190)))
+
+
+def link_survives(chunks: list[bytes]) -> None:
+    """Raw datagrams into a `MavlinkLink` and what it parses into fresh services: nothing raises, and
+    the next good datagram still gets through."""
+    endpoint = MemoryEndpoint()
+    link = MavlinkLink([endpoint])
+    asyncio.run(link.open())
+    services = MavlinkServices(AutopilotCore())
+    for chunk in chunks:
+        endpoint.receive(chunk)
+        for received in link.drain():
+            services.handle(0.0, received.message, received.peer)
+    endpoint.receive(HEARTBEAT_WIRE)
+    assert [r.message.get_type() for r in link.drain()][-1:] == ["HEARTBEAT"], "a good frame was lost"
