@@ -14,6 +14,7 @@ from evaluation.arguments import positive_seconds
 from evaluation.sweep import SweepError, grid_conditions, parse_axis, parse_range, run_sweep, sampled_conditions
 
 MAX_LOCAL_WORKERS = 2  # this project's machines have two cores
+MAX_SERIES = 8         # more values of the second axis than this are drawn as one series
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -61,25 +62,33 @@ def write_table(rows: list[dict], path: Path) -> None:
 
 
 def plot_sweep(rows: list[dict], axes: list[str], path: Path) -> Path:
-    """Crosstrack std and fraction within 2 m of every run against the first swept axis."""
+    """Crosstrack std and fraction within 2 m of every run against the first axis, one series per value
+    of the second axis (when there is one and it takes few values)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     first = axes[0]
-    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
     xs = [row.get(first) for row in rows]
     numeric = all(isinstance(x, (int, float)) for x in xs)
-    positions = xs if numeric else [sorted(set(map(str, xs))).index(str(x)) for x in xs]
+    names = sorted(set(map(str, xs)))
+    positions = xs if numeric else [names.index(str(x)) for x in xs]
+    series_axis = axes[1] if len(axes) > 1 and len({str(r.get(axes[1])) for r in rows}) <= MAX_SERIES else None
+    series = sorted({str(r.get(series_axis)) for r in rows}) if series_axis else [""]
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
     for ax, key, label in ((left, "crosstrack.std", "crosstrack std (m)"),
                            (right, "crosstrack.within_2m", "fraction within 2.0 m")):
-        ax.scatter(positions, [row.get(key, math.nan) for row in rows])
+        for value in series:
+            chosen = [k for k, row in enumerate(rows) if not series_axis or str(row.get(series_axis)) == value]
+            ax.scatter([positions[k] for k in chosen], [rows[k].get(key, math.nan) for k in chosen],
+                       label=f"{series_axis}={value}" if series_axis else None)
         ax.set_xlabel(first)
         ax.set_ylabel(label)
         if not numeric:
-            names = sorted(set(map(str, xs)))
             ax.set_xticks(range(len(names)), names)
+        if series_axis:
+            ax.legend(fontsize="small")
     fig.suptitle(f"sweep of {len(rows)} runs")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
