@@ -126,5 +126,9 @@ def mode_from_set_mode(base: int, custom: int) -> SeaSlugMode | None:
 
 
 def available_modes() -> tuple[ModeInfo, ...]:
-    """The list AVAILABLE_MODES reports, in order (mode_index = position + 1)."""
-    return MODE_TABLE
+    """The list AVAILABLE_MODES reports, in order (mode_index = position + 1).
+
+    The standard-modes protocol wants each custom_mode listed once; FAULT shares HOLD's number (it
+    reports as Hold, with system_status CRITICAL and a STATUSTEXT), so it is not listed separately.
+    """
+    return tuple(entry for entry in MODE_TABLE if entry.mode is not SeaSlugMode.FAULT)

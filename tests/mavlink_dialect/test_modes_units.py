@@ -74,9 +74,10 @@ def test_standard_modes():
     assert modes.mode_from_standard_mode(mav.MAV_STANDARD_MODE_NON_STANDARD) is None
 
 
-def test_available_modes_have_unique_names():
-    names = [entry.name for entry in modes.available_modes()]
-    assert len(names) == len(set(names)) == len(SeaSlugMode)
+def test_available_modes_have_unique_names_and_numbers():
+    listed = modes.available_modes()
+    assert len({entry.name for entry in listed}) == len({entry.rover_custom_mode for entry in listed}) == len(listed)
+    assert {entry.mode for entry in listed} == set(SeaSlugMode) - {SeaSlugMode.FAULT}  # Fault reports as Hold
 
 
 def test_lat_lon_e7():

@@ -207,10 +207,9 @@ def test_available_modes_all_and_one():
     long(h, mavlink.MAV_CMD_REQUEST_MESSAGE, mavlink.MAVLINK_MSG_ID_AVAILABLE_MODES, 0)
     modes = h.gcs.received("AVAILABLE_MODES")
     assert [(m.mode_index, m.mode_name, m.custom_mode) for m in modes] == [
-        (1, "Manual", 0), (2, "Hold", 4), (3, "Auto", 10), (4, "RTL", 11), (5, "Fault", 4)]
-    assert all(m.number_modes == 5 for m in modes)
+        (1, "Manual", 0), (2, "Hold", 4), (3, "Auto", 10), (4, "RTL", 11)]  # Fault reports as Hold
+    assert all(m.number_modes == 4 for m in modes)
     assert modes[2].standard_mode == mavlink.MAV_STANDARD_MODE_MISSION
-    assert modes[4].properties & mavlink.MAV_MODE_PROPERTY_NOT_USER_SELECTABLE
     h.gcs.take()
     long(h, mavlink.MAV_CMD_REQUEST_MESSAGE, mavlink.MAVLINK_MSG_ID_AVAILABLE_MODES, 4)
     assert [m.mode_name for m in h.gcs.received("AVAILABLE_MODES")] == ["RTL"]
