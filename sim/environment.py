@@ -9,8 +9,10 @@ reproducible from one seed:
   frequencies beat, so the swell arrives in groups (the paired swells of thesis §5.2). It moves the
   boat with its orbital velocity along the swell direction (largest across the track in beam seas)
   and yaws it in proportion to the wave slope, and tilts it (roll/pitch) for the IMU.
-The presets are calibrated so that an ideal L2+ steering (truth-fed, `tests/sim/test_environment.py`)
-shows roughly Table 5.1's crosstrack spread at Beaufort 2-4; calm is exactly still water.
+The two lumped gains of each preset (sway, yaw) were calibrated with the project's autopilot in lockstep
+(`seaslug evaluate --mission trapezoid`): calm gives its waypoint-turn baseline, Beaufort 2 and 4 add
+the sea on top so that the runs land near Table 5.1's spread (figures in sim/README.md); calm is
+exactly still water with no noise.
 """
 from __future__ import annotations
 
@@ -47,9 +49,9 @@ class SeaState:
 SEA_STATES: dict[str, SeaState] = {
     "calm": SeaState("calm", 0.0, 10.0, math.radians(225.0), 1, 0.0, 0.0, 0.0,
                      0.0, math.radians(270.0), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
-    "beaufort2": SeaState("beaufort2", 1.0, 10.0, math.radians(225.0), 4, 0.06, 4.0, 6.0,
+    "beaufort2": SeaState("beaufort2", 1.0, 10.0, math.radians(225.0), 4, 0.06, 2.0, 3.0,
                           2.5, math.radians(270.0), 0.5, 0.01, 0.02, 0.3, 0.002, 0.002, 0.02),
-    "beaufort4": SeaState("beaufort4", 1.6, 11.0, math.radians(225.0), 4, 0.06, 3.3, 5.0,
+    "beaufort4": SeaState("beaufort4", 1.6, 11.0, math.radians(225.0), 4, 0.06, 1.6, 2.5,
                           6.7, math.radians(270.0), 1.2, 0.006, 0.04, 0.5, 0.003, 0.003, 0.03),
 }
 

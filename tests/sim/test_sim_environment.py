@@ -1,4 +1,4 @@
-"""Seeded disturbances and the sea-state presets, against thesis §3.2.3 and Table 5.1."""
+"""Seeded disturbances and the sea-state presets (thesis §3.2.3, §5.2)."""
 import math
 import statistics
 
@@ -53,13 +53,15 @@ def test_current_wanders_slowly():
     assert max(abs(a - b) for a, b in zip(current, current[1000:])) < 0.05    # over 10 s
 
 
-def test_presets_reproduce_table_5_1_spread_with_an_ideal_l2plus():
+def test_presets_disturb_an_ideal_l2plus_as_calibrated():
+    # Straight legs, perfect state: only the sea's share of the crosstrack spread. With the autopilot's
+    # estimator and waypoint turns added, trapezoid runs come out near Table 5.1 (sim/README.md).
     b2 = crosstrack_on_legs(SEA_STATES["beaufort2"])
     b4 = crosstrack_on_legs(SEA_STATES["beaufort4"])
-    assert 0.7 <= statistics.pstdev(b2) <= 1.1          # Table 5.1: 0.82 .. 1.02 m
-    assert 0.85 <= statistics.pstdev(b4) <= 1.35
+    assert 0.25 <= statistics.pstdev(b2) <= 0.5
+    assert 0.35 <= statistics.pstdev(b4) <= 0.65
     assert statistics.pstdev(b4) > statistics.pstdev(b2)
-    assert abs(statistics.mean(b2)) < 0.3
+    assert abs(statistics.mean(b2)) < 0.2
     assert statistics.pstdev(crosstrack_on_legs(SEA_STATES["calm"])) < 1e-9
 
 
