@@ -9,6 +9,7 @@ import copyreg
 import math
 import struct
 
+from autopilot.api import Mode
 from autopilot.core import AutopilotCore
 from autopilot.params import ParameterStore
 from evaluation.lockstep import Lockstep
@@ -50,7 +51,7 @@ def booted_lockstep(seed: int = 1, params: dict[str, float] | None = None, *, bo
     """Plant (rudder already calibrated) and core stepped until the core has a trusted position."""
     store = ParameterStore()
     for name, value in (params or {}).items():
-        result = store.set(name, value, AutopilotCore().mode.mode)
+        result = store.set(name, value, Mode.MANUAL)
         if not result.accepted:
             raise ValueError(result.reason)
     lockstep = Lockstep(Plant(PlantConfig(rudder_calibrated=True), seed=seed), AutopilotCore(store),

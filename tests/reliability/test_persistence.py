@@ -58,14 +58,11 @@ def test_kill_9_while_writing_leaves_old_or_new_content_never_torn(tmp_path):
                                  stdout=subprocess.PIPE, text=True)
         try:
             assert child.stdout.readline().strip() == "ready"
-            # let it write for a random while (many saves), then kill it mid-whatever it is doing
-            os.sched_yield()
-            deadline = rng.uniform(0.02, 0.3)
+            # let it write for a random while (many saves), then kill it in the middle of whatever it does
             try:
-                child.wait(timeout=deadline)
+                child.wait(timeout=rng.uniform(0.02, 0.3))
             except subprocess.TimeoutExpired:
-                pass
-            os.kill(child.pid, signal.SIGKILL)
+                os.kill(child.pid, signal.SIGKILL)
         finally:
             child.kill()
             child.wait(timeout=10)
