@@ -68,7 +68,8 @@ class PlantConfig:
                 raise ValueError(f"{name} must be a positive number, got {value!r}")
         if not (0.0 <= self.humidity_ratio <= 1.0):
             raise ValueError(f"humidity_ratio must be within 0..1, got {self.humidity_ratio!r}")
-        for name, value in (("water_temperature_c", self.water_temperature_c), ("air_temperature_c", self.air_temperature_c)):
+        temperatures = (("water_temperature_c", self.water_temperature_c), ("air_temperature_c", self.air_temperature_c))
+        for name, value in temperatures:
             if not (math.isfinite(value) and -40.0 <= value <= 60.0):
                 raise ValueError(f"{name} must be within -40..60 degC, got {value!r}")
         if not (math.isfinite(self.air_pressure_pa) and 80_000.0 <= self.air_pressure_pa <= 110_000.0):

@@ -77,6 +77,10 @@ class GnssReceiver:
             self._noise_e = self._noise_decay * self._noise_e + self._noise_drive * self.rng.gauss(0.0, 1.0)
         if self.no_fix or t < self.startup_s / 2.0:
             return GnssFix(None, math.nan, math.nan, math.nan, math.nan, math.nan, math.nan, 0)
-        mode, hdop, vdop, satellites = (GNSS_MODE_2D, 2.5, 99.99, 3) if t < self.startup_s else (GNSS_MODE_3D, 0.9, 1.4, 9)
-        return GnssFix(mode, north + on + self._noise_n + self.offset_north_m, east + oe + self._noise_e + self.offset_east_m,
+        if t < self.startup_s:
+            mode, hdop, vdop, satellites = GNSS_MODE_2D, 2.5, 99.99, 3
+        else:
+            mode, hdop, vdop, satellites = GNSS_MODE_3D, 0.9, 1.4, 9
+        return GnssFix(mode, north + on + self._noise_n + self.offset_north_m,
+                       east + oe + self._noise_e + self.offset_east_m,
                        math.atan2(ve, vn) % math.tau, math.hypot(vn, ve), hdop, vdop, satellites)

@@ -73,7 +73,7 @@ class VesselKinematics:
         heading = s.heading_rad
         ground_n = water_speed_mps * math.cos(heading) + drift_north_mps
         ground_e = water_speed_mps * math.sin(heading) + drift_east_mps
-        yaw_rate = -water_speed_mps * math.tan(rudder_rad) / self.wheelbase_m + yaw_disturbance_rps
+        yaw_rate = bicycle_yaw_rate(water_speed_mps, rudder_rad, self.wheelbase_m) + yaw_disturbance_rps
         s.north_m += ground_n * dt
         s.east_m += ground_e * dt
         s.heading_rad = math.remainder(heading + yaw_rate * dt, math.tau)
