@@ -1,5 +1,6 @@
 """`seaslug sim` in real time on the loopback CAN hub: message rates over 10 s within 5 %, GPS latency and
 lever arm as configured (decoded with the real nmea2000 codec), run-time control, clean SIGTERM exit."""
+import json
 import math
 import signal
 import socket
@@ -68,6 +69,10 @@ def test_realtime_rates_latency_lever_arm_and_control():
             assert truth["water_speed_mps"] == pytest.approx(1.9)
             bad = send_command("inject no_such_fault", control_port)
             assert not bad["ok"] and "unknown fault" in bad["error"]
+            with socket.create_connection(("127.0.0.1", control_port), timeout=5) as raw:
+                raw.sendall(b"this is not json\n")
+                garbled = json.loads(raw.makefile("r").readline())
+            assert not garbled["ok"] and "not JSON" in garbled["error"]
         finally:
             plant.send_signal(signal.SIGTERM)
             output, _ = plant.communicate(timeout=10)
