@@ -64,6 +64,8 @@ def add_plant_arguments(parser) -> None:
         help="GPS start-up: no fix for the first half, 2-D for the second half (default %(default)s s)")
     add("--water-depth", type=float, default=PlantConfig.water_depth_m, metavar="M", help="depth the DST800 reads (default %(default)s m)")
     add("--no-swell-attitude", action="store_true", help="keep IMU roll and pitch at zero in a swell")
+    add("--no-tokimec-gps", action="store_true",
+        help="leave out the IMU node's 0x108-0x10A (only MAVLink TOKIMEC uses them): less to encode and decode")
     add("--solar", action="store_true", help="add the solar panel and its charger (PGN 127173)")
     add("--solar-w", type=float, default=PlantConfig.solar_w, metavar="W", help="solar input when --solar (default %(default)s W)")
     add("--no-emulate", action="append", default=[], choices=EMULATED_NODES, metavar="NODE",
@@ -85,7 +87,8 @@ def plant_config_from_args(args: argparse.Namespace) -> PlantConfig:
         rudder_calibrated=args.rudder_calibrated, gps_latency_s=args.gps_latency,
         gps_antenna_forward_m=args.gps_antenna[0], gps_antenna_right_m=args.gps_antenna[1],
         gps_startup_s=args.gps_startup, water_depth_m=args.water_depth,
-        roll_pitch_from_swell=not args.no_swell_attitude, solar=args.solar, solar_w=args.solar_w,
+        roll_pitch_from_swell=not args.no_swell_attitude, tokimec_gps_frames=not args.no_tokimec_gps,
+        solar=args.solar, solar_w=args.solar_w,
         emulate=frozenset(EMULATED_NODES) - set(args.no_emulate),
     )
 

@@ -42,6 +42,7 @@ class PlantConfig:
     air_pressure_pa: float = 101_600.0
     humidity_ratio: float = 0.75
     roll_pitch_from_swell: bool = True
+    tokimec_gps_frames: bool = True        # 0x108-0x10A; only MAVLink TOKIMEC uses them (off = faster lockstep)
     solar: bool = False
     solar_w: float = 11.9                  # the 20 W panel on a sunny day (thesis §6.3)
     emulate: frozenset[str] = field(default_factory=lambda: frozenset(EMULATED_NODES))

@@ -63,13 +63,15 @@ class ImuNode:
             roll += gauss(0.0, attitude_noise)
             pitch += gauss(0.0, attitude_noise)
         yaw_rate = v.yaw_rate_rps + (gauss(0.0, rate_noise) if rate_noise else 0.0)
+        out.append(self.attitude.build(t, yaw=heading, pitch=pitch, roll=roll))
+        out.append(self.rates.build(t, x_rate=roll_rate, y_rate=pitch_rate, z_rate=yaw_rate))
+        out.append(self.accel.build(t, x_accel=surge_accel, y_accel=speed * v.yaw_rate_rps, z_accel=GRAVITY))
+        if not plant.config.tokimec_gps_frames:
+            return
         lat, lon = plant.truth_latlon()
         lat_rad, lon_rad = math.radians(lat), math.radians(lon)
         ground_speed = math.hypot(v.ground_north_mps, v.ground_east_mps)
         course = math.atan2(v.ground_east_mps, v.ground_north_mps)
-        out.append(self.attitude.build(t, yaw=heading, pitch=pitch, roll=roll))
-        out.append(self.rates.build(t, x_rate=roll_rate, y_rate=pitch_rate, z_rate=yaw_rate))
-        out.append(self.accel.build(t, x_accel=surge_accel, y_accel=speed * v.yaw_rate_rps, z_accel=GRAVITY))
         out.append(self.gps_pos.build(t, latitude=lat_rad, longitude=lon_rad))
         out.append(self.gps_est.build(t, latitude=lat_rad, longitude=lon_rad))
         out.append(self.gps_vel.build(t, course=course, speed=ground_speed, magnetic_bearing=heading,

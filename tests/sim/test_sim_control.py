@@ -68,13 +68,14 @@ def test_switches_make_the_plant_config():
         "--start-lat", "36.95", "--start-lon", "-122.01", "--start-heading", "90", "--sea-state", "beaufort2",
         "--current", "0.1", "-0.2", "--speed-curve", "measured", "--rudder-deadband", "--rudder-resolution",
         "--rudder-calibrated", "--gps-latency", "1.0", "--gps-antenna", "-2", "0.3", "--gps-startup", "4",
-        "--water-depth", "8", "--no-swell-attitude", "--solar", "--solar-w", "9.5", "--no-emulate", "rc",
+        "--water-depth", "8", "--no-swell-attitude", "--no-tokimec-gps", "--solar", "--solar-w", "9.5", "--no-emulate", "rc",
         "--no-emulate", "wso100"))
     assert cfg == PlantConfig(
         start_lat_deg=36.95, start_lon_deg=-122.01, start_heading_rad=math.radians(90), sea_state="beaufort2",
         current_north_mps=0.1, current_east_mps=-0.2, speed_curve="measured", rudder_deadband=True,
         rudder_resolution=True, rudder_calibrated=True, gps_latency_s=1.0, gps_antenna_forward_m=-2.0,
-        gps_antenna_right_m=0.3, gps_startup_s=4.0, water_depth_m=8.0, roll_pitch_from_swell=False, solar=True,
+        gps_antenna_right_m=0.3, gps_startup_s=4.0, water_depth_m=8.0, roll_pitch_from_swell=False,
+        tokimec_gps_frames=False, solar=True,
         solar_w=9.5, emulate=frozenset(EMULATED_NODES) - {"rc", "wso100"})
     assert plant_config_from_args(_args()) == PlantConfig()
 

@@ -27,6 +27,13 @@ def test_every_message_at_its_rate_in_lockstep():
     assert counts == {name: hz * 10 for name, hz in EXPECTED_HZ.items()}
 
 
+def test_tokimec_gps_frames_can_be_left_out():
+    run = Run(Plant(PlantConfig(tokimec_gps_frames=False)))
+    run.run_for(2.0)
+    assert len(run.messages["IMU_DATA"]) == 50 and len(run.messages["ACCEL_DATA"]) == 50
+    assert not (run.messages["GPS_POS_DATA"] or run.messages["GPS_EST_POS_DATA"] or run.messages["GPS_VEL_DATA"])
+
+
 def test_imu_reports_heading_and_yaw_rate():
     run = Run(Plant(PlantConfig(rudder_calibrated=True, start_heading_rad=3.0)))
     run.step(throttle_command(1000) + rudder_order(-0.2))
