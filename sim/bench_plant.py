@@ -1,7 +1,8 @@
 """Lockstep speed of the plant, frame encoding included: `python -m sim.bench_plant [--seconds S]`.
 
 Prints steps per second and the speed-up over real time (100 steps = 1 simulated second) for a boat
-under way with the full node set, calm and in a Beaufort 4 sea.
+under way with the full node set, calm and in a Beaufort 4 sea, and Beaufort 4 without the Tokimec's
+0x108-0x10A. Times are CPU time of this process (the machine is shared).
 """
 from __future__ import annotations
 
@@ -15,8 +16,9 @@ from sim.config import PlantConfig
 from sim.plant import Plant
 
 
-def bench(sea_state: str, seconds: float) -> tuple[float, int]:
-    plant = Plant(PlantConfig(sea_state=sea_state, rudder_calibrated=True, solar=True))
+def bench(sea_state: str, seconds: float, tokimec_gps_frames: bool = True) -> tuple[float, int]:
+    plant = Plant(PlantConfig(sea_state=sea_state, rudder_calibrated=True, solar=True,
+                              tokimec_gps_frames=tokimec_gps_frames))
     commands = [encode_custom("ACS300_VEL_CMD", torque_feed_forward=0, velocity_command=0, command=int(Acs300Command.RUN)),
                 encode_custom("ACS300_WR_PARAM", address=ACS300_PARAM_CURRENT_COMMAND, value=1000)]
     steps = round(seconds * 100)
@@ -35,11 +37,12 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--seconds", type=float, default=300.0, help="simulated seconds per run (default 300)")
     args = parser.parse_args()
-    for sea_state in ("calm", "beaufort4"):
-        elapsed, frames = bench(sea_state, args.seconds)
+    for label, sea_state, tokimec_gps in (("calm", "calm", True), ("beaufort4", "beaufort4", True),
+                                          ("beaufort4, no 0x108-0x10A", "beaufort4", False)):
+        elapsed, frames = bench(sea_state, args.seconds, tokimec_gps)
         steps = round(args.seconds * 100)
-        print(f"{sea_state:10s} {steps / elapsed:9.0f} steps/s  {args.seconds / elapsed:6.0f}x real time  "
-              f"{elapsed / steps * 1e6:6.1f} us/step  {frames / args.seconds:5.0f} frames per simulated s")
+        print(f"{label:26s} {steps / elapsed:7.0f} steps/s  {args.seconds / elapsed:5.0f}x real time  "
+              f"{elapsed / steps * 1e6:5.1f} us/step  {frames / args.seconds:4.0f} frames per simulated s")
 
 
 if __name__ == "__main__":
