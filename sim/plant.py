@@ -252,7 +252,7 @@ class Plant:
             electronics_energy_wh=p.electronics_energy_used_wh, actuator_soc=p.actuator_soc,
             electronics_soc=p.electronics_soc, manual_override=self.transmitter.on and self.transmitter.manual,
             faults=tuple(sorted(f.value for f in self.faults)),
-            emulated=tuple(k for k in self.config.emulate if self.emulating(k, t)),
+            emulated=tuple(sorted(k for k in self.config.emulate if self.emulating(k, t))),
         )
 
     # --- run-time control --------------------------------------------------------------------------
