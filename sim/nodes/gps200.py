@@ -75,7 +75,8 @@ class Gps200Node:
                 "altitude": 0.0 if valid else None, "gnssType": 0,
                 "method": METHOD_GNSS_FIX if valid else METHOD_NO_GNSS, "integrity": 0,
                 "numberOfSvs": fix.satellites, "hdop": fix.hdop if valid else None,
-                "pdop": fix.vdop if valid else None, "geoidalSeparation": -32.0, "referenceStations": 0,
+                "pdop": math.hypot(fix.hdop, fix.vdop) if valid else None, "geoidalSeparation": -32.0,
+                "referenceStations": 0,
             }, GPS200_ADDRESS))
             out.extend(pgn_frames(t, 126992, {"sid": self.sid, "source": 0, "date": days, "time": seconds},
                                   GPS200_ADDRESS))

@@ -32,6 +32,9 @@ def test_lever_arm_places_the_antenna_behind_and_left():
     # Heading east: 2.709 m behind is west, 0.155 m left is north.
     assert north == pytest.approx(0.155, abs=1e-3)
     assert east == pytest.approx(-2.709, abs=1e-3)
+    gnss = run.last("PGN129029").fields
+    assert (gnss["numberOfSvs"], gnss["altitude"], gnss["method"]) == (9, 0.0, 1)
+    assert run.last("PGN126992").fields["date"] == 16521          # 2015-03-27, the first thesis sea day
 
 
 def test_position_latency_is_as_configured():
