@@ -141,16 +141,30 @@ async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None) -> Timi
                                profile=mavlink_cfg["profile"], telemetry=mavlink_cfg["telemetry"])
     link = MavlinkLink.from_config(cfg)
     bus = bus or open_bus_from_config(cfg)
+    datalogger = recorder = None
+    log_directory = cfg.path("log", "directory")
+    if log_directory is not None:
+        from evaluation.datalogger import Datalogger
+        from evaluation.shell_logging import ShellRecorder, recorded_bus, recorded_link
 
-    def persist(t: float) -> None:
+        datalogger = Datalogger(log_directory, epoch_s=time.time(), system_id=vehicle["system_id"])
+        recorder = ShellRecorder(datalogger, core)
+        bus, link_port = recorded_bus(bus, recorder), recorded_link(link, recorder)
+        log.info("datalogger: %s", datalogger.status().path or datalogger.status().error)
+    else:
+        link_port = link
+
+    def after_step(t: float) -> None:
         if params_path is not None and services.take_save_request():
             result = params.save(params_path)
             if not result.accepted:
                 log.error("parameters not saved: %s", result.reason)
         if keeper is not None and (problem := keeper.after_step(t)):
             log.error("mission not saved: %s", problem)
+        if recorder is not None:
+            recorder.after_step(t)
 
-    shell = AutopilotShell(core, services, bus, link, after_step=persist)
+    shell = AutopilotShell(core, services, bus, link_port, after_step=after_step)
     await link.open()
     log.info("autopilot running: CAN %s, MAVLink %s", cfg.section("can")["interface"],
              ", ".join(mavlink_cfg["endpoints"]))
@@ -159,6 +173,8 @@ async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None) -> Timi
     finally:
         await link.close()
         bus.shutdown()
+        if datalogger is not None:
+            datalogger.close()
         summary = shell.timing.summary()
         log.info("control loop: %d steps, compute p99 %.3f ms, lateness p99 %.3f ms",
                  summary["steps"], summary["compute_p99_ms"], summary["lateness_p99_ms"])

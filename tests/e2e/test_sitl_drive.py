@@ -64,3 +64,10 @@ def test_qgc_port_sees_a_boat_that_manual_control_drives(tmp_path):
             gcs.close()
         assert sitl.stop() == 0, sitl.log()
         assert sitl.leftover_pids() == []
+    # the autopilot's datalogger kept every control tick: one tlog, readable by pymavlink
+    (tlog,) = (tmp_path / "logs").glob("*.tlog")
+    reader = mavutil.mavlink_connection(str(tlog), dialect=mavlink_dialect.DIALECT_NAME)
+    ticks = 0
+    while reader.recv_match(type="CONTROLLER_DATA") is not None:
+        ticks += 1
+    assert ticks > 1000  # 100 Hz over more than 10 s of driving
