@@ -17,6 +17,7 @@ from functools import cache
 
 import can
 from nmea2000 import NMEA2000Decoder, NMEA2000Field, NMEA2000Message, backend, create_encoder
+from nmea2000._canboat import DecodeError, EncodeError, MessageCodec, Raw, can_id_compose, fast_packet_fragment
 from nmea2000.input_formats import N2KFormat
 
 from canbus import dc_source
@@ -88,6 +89,98 @@ def _check_header(pgn: int, source: int, priority: int, destination: int) -> Non
 # Module-wide codecs: the encoder and the 127173 counter only hold the rolling fast-packet sequence id.
 _encoder = create_encoder(N2KFormat.PYTHON_CAN, units="si")
 _dc_source_sequences = itertools.cycle(range(8))
+_PLAIN_NUMBERS = (float, int)  # exact types: bool, numpy scalars and labels take the library's message path
+
+
+class PgnEncoder:
+    """Encoder of one PGN from one source: header, field set and field types checked once.
+
+    Plain float/int values go straight to canboat's `Database.encode` (no message objects, no clock
+    read); anything else, and any value canboat refuses, takes nmea2000's message path, which gives the
+    reference result or refusal. Both share the module's fast-packet sequence counter, so frames are
+    byte for byte those of `encode_pgn`.
+    """
+
+    def __init__(self, pgn: int, source: int, priority: int | None = None, destination: int = BROADCAST) -> None:
+        self.pgn = pgn
+        self.source = source
+        self.priority = DEFAULT_PRIORITY.get(pgn, 6) if priority is None else priority
+        self.destination = destination
+        _check_header(pgn, source, self.priority, destination)
+        self._field_ids = frozenset(field_ids(pgn))
+        if pgn == dc_source.PGN:
+            return
+        definition = _definition(pgn)
+        self._types = {f.id: f.field_type for f in definition.fields}
+        self._lookups = frozenset(f for f, kind in self._types.items() if kind in _LOOKUP_TYPES)
+        self._name = definition.id
+        self._fast = bool(backend.is_fast_pgn(pgn))
+        self._arbitration_id = can_id_compose(self.priority, pgn, source, destination)
+
+    def encode(self, fields: dict[str, float | int | str | None], timestamp: float = 0.0) -> list[can.Message]:
+        """The frames of one PGN (several for a fast packet), stamped with `timestamp`."""
+        if not self._field_ids.issuperset(fields):
+            unknown = sorted(set(fields) - self._field_ids)
+            raise N2kEncodeError(f"PGN {self.pgn} has no fields {unknown}; known: {field_ids(self.pgn)}")
+        if self.pgn == dc_source.PGN:
+            frames = _encode_dc_source(fields, self.source, self.priority, self.destination)
+        else:
+            frames = self._encode_plain(fields)
+            if frames is None:
+                frames = self._encode_via_message(fields)
+        for frame in frames:
+            frame.timestamp = timestamp  # the sender (or lockstep caller) stamps frames, not the codec
+        return frames
+
+    def _encode_plain(self, fields) -> list[can.Message] | None:
+        values = {}
+        lookups = self._lookups
+        for field_id, value in fields.items():
+            if value is None:
+                continue
+            kind = type(value)
+            if kind is float:
+                if value != value:  # NaN: canboat writes "not available"
+                    continue
+                values[field_id] = value
+            elif kind is int:
+                values[field_id] = Raw(value) if field_id in lookups else value
+            else:
+                return None
+        try:
+            payload = backend.DATABASE.encode(self._name, values, src=self.source, dst=self.destination,
+                                              prio=self.priority)
+        except (ValueError, TypeError, OverflowError, EncodeError):
+            return None  # the message path words the refusal
+        if not self._fast:
+            return [can.Message(arbitration_id=self._arbitration_id, is_extended_id=True, is_rx=False,
+                                data=payload)]
+        chunks = fast_packet_fragment(_encoder.sequence_counter, payload)
+        _encoder.sequence_counter = (_encoder.sequence_counter + 1) % 8
+        return [can.Message(arbitration_id=self._arbitration_id, is_extended_id=True, is_rx=False, data=chunk)
+                for chunk in chunks]
+
+    def _encode_via_message(self, fields) -> list[can.Message]:
+        message_fields = []
+        for field_id, value in fields.items():
+            if _is_missing(value):
+                continue  # canboat writes "not available"
+            if field_id in self._lookups and isinstance(value, int):
+                message_fields.append(NMEA2000Field(id=field_id, raw_value=value))
+            else:
+                message_fields.append(NMEA2000Field(id=field_id, value=value))
+        message = NMEA2000Message(PGN=self.pgn, id=self._name, priority=self.priority, source=self.source,
+                                  destination=self.destination, fields=message_fields)
+        try:
+            return _encoder.encode(message)
+        except (ValueError, TypeError) as exc:
+            raise N2kEncodeError(f"PGN {self.pgn}: {exc}") from exc
+
+
+@cache
+def pgn_encoder(pgn: int, source: int, priority: int | None = None, destination: int = BROADCAST) -> PgnEncoder:
+    """The shared `PgnEncoder` of one PGN, source, priority and destination (N2kEncodeError if refused)."""
+    return PgnEncoder(pgn, source, priority, destination)
 
 
 def encode_pgn(
@@ -97,32 +190,8 @@ def encode_pgn(
     priority: int | None = None,
     destination: int = BROADCAST,
 ) -> list[can.Message]:
-    """Encode one PGN into its CAN frames (one, or several for a fast packet)."""
-    priority = DEFAULT_PRIORITY.get(pgn, 6) if priority is None else priority
-    _check_header(pgn, source, priority, destination)
-    unknown = sorted(set(fields) - set(field_ids(pgn)))
-    if unknown:
-        raise N2kEncodeError(f"PGN {pgn} has no fields {unknown}; known: {field_ids(pgn)}")
-    if pgn == dc_source.PGN:
-        return _encode_dc_source(fields, source, priority, destination)
-    types = {f.id: f.field_type for f in _definition(pgn).fields}
-    message_fields = []
-    for field_id, value in fields.items():
-        if _is_missing(value):
-            continue  # canboat writes "not available"
-        if types[field_id] in _LOOKUP_TYPES and isinstance(value, int):
-            message_fields.append(NMEA2000Field(id=field_id, raw_value=value))
-        else:
-            message_fields.append(NMEA2000Field(id=field_id, value=value))
-    message = NMEA2000Message(PGN=pgn, id=pgn_name(pgn), priority=priority, source=source,
-                              destination=destination, fields=message_fields)
-    try:
-        frames = _encoder.encode(message)
-    except (ValueError, TypeError) as exc:
-        raise N2kEncodeError(f"PGN {pgn}: {exc}") from exc
-    for frame in frames:
-        frame.timestamp = 0.0  # like encode_custom: the sender (or lockstep caller) stamps frames, not the codec
-    return frames
+    """Encode one PGN into its CAN frames (one, or several for a fast packet), unstamped (timestamp 0)."""
+    return pgn_encoder(pgn, source, priority, destination).encode(fields)
 
 
 def _encode_dc_source(fields, source: int, priority: int, destination: int) -> list[can.Message]:
@@ -147,13 +216,21 @@ class DecodedPgn:
     fields: dict[str, float | int | None] = field(default_factory=dict)
 
 
-def _plain_fields(message: NMEA2000Message) -> dict[str, float | int | None]:
-    plain: dict[str, float | int | None] = {}
-    for f in message.fields:
-        if f.type.name in _RESERVED_TYPES:
-            continue
-        plain[f.id] = f.raw_value if f.type.name in _RAW_VALUE_TYPES else f.value
-    return plain
+def _decoded_field(field_id, _name, _description, _unit, value, raw_value, _quantity, field_type, _key):
+    """One field as the codec reports it, reduced to (id, plain value); None for a reserved field."""
+    name = field_type.name
+    if name in _RESERVED_TYPES:
+        return None
+    return field_id, raw_value if name in _RAW_VALUE_TYPES else value
+
+
+def _plain_fields(*, fields, **_header) -> dict[str, float | int | None]:
+    return dict(f for f in fields if f is not None)
+
+
+# nmea2000's own codec and canboat templates, handed plain callables instead of its message classes: the
+# same decode, without building an NMEA2000Message and its NMEA2000Fields only to read two attributes.
+_plain_codec = MessageCodec(lambda pgn_id: backend._template(pgn_id, "si"), _decoded_field, _plain_fields, "si")
 
 
 class N2kReceiver:
@@ -203,5 +280,7 @@ class N2kReceiver:
                 return dc_source.decode_payload(payload)
             except dc_source.DcSourceError:
                 return None
-        message = backend.decode(pgn, payload, source, destination, priority, "si")
-        return None if message is None else _plain_fields(message)
+        try:
+            return _plain_codec.decode(pgn, payload, source, destination, priority)
+        except DecodeError:
+            return None

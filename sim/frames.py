@@ -16,7 +16,7 @@ from typing import Sequence
 import can
 
 from canbus import custom
-from canbus.n2k import encode_pgn
+from canbus.n2k import pgn_encoder
 
 _STRUCT_CODES = {(8, False): "B", (8, True): "b", (16, False): "H", (16, True): "h", (32, False): "I", (32, True): "i"}
 
@@ -76,7 +76,4 @@ class CustomFrame:
 
 def pgn_frames(t: float, pgn: int, fields: dict, source: int) -> Sequence[can.Message]:
     """The frames of one PGN (several for a fast packet), stamped with simulated time."""
-    frames = encode_pgn(pgn, fields, source=source)
-    for frame in frames:
-        frame.timestamp = t
-    return frames
+    return pgn_encoder(pgn, source).encode(fields, timestamp=t)
