@@ -180,6 +180,61 @@ class Event:
 
 
 @dataclass(frozen=True)
+class NodeReport:
+    """The latest 0x090 STATUS of one CAN node; None where the node says "not available"."""
+
+    status: int                # per-node status bitfield (canbus.nodes)
+    errors: int                # per-node error/reset bitfield
+    cpu_load_pct: int | None
+    temperature_c: int | None
+    voltage_v: float | None
+    received_t: float          # core time it arrived
+    fresh: bool                # arrived within NODE_TIMEOUT (the firmware resets older entries to invalid)
+
+
+@dataclass(frozen=True)
+class RudderRaw:
+    """The rudder node's 0x080 RUDDER_DETAILS as received (ADC counts and flags)."""
+
+    pot_adc: int
+    port_limit_adc: int
+    starboard_limit_adc: int
+    port_limit_hit: bool
+    starboard_limit_hit: bool
+    enabled: bool
+    calibrated: bool
+    calibrating: bool
+
+
+@dataclass(frozen=True)
+class TokimecGps:
+    """The Tokimec's own GPS frames 0x108-0x10A as decoded (SI); NaN where a frame never arrived."""
+
+    latitude_rad: float
+    longitude_rad: float
+    est_latitude_rad: float
+    est_longitude_rad: float
+    course_rad: float
+    speed_mps: float
+    magnetic_bearing_rad: float
+    status: int                # Tokimec status word, 0 until 0x10A arrived
+
+
+@dataclass(frozen=True)
+class ActiveLeg:
+    """The leg guidance steers along: from wp0 to wp1, local frame metres and the same points in degrees."""
+
+    from_north_m: float
+    from_east_m: float
+    to_north_m: float
+    to_east_m: float
+    from_lat_deg: float
+    from_lon_deg: float
+    to_lat_deg: float
+    to_lon_deg: float
+
+
+@dataclass(frozen=True)
 class VehicleSnapshot:
     """What the core knows at time t; telemetry is built from this alone."""
 
@@ -223,6 +278,21 @@ class VehicleSnapshot:
     wind_direction_rad: float
     water_depth_m: float
     water_temp_c: float
+    # Added for the full telemetry set (issue 8); defaults keep older constructor calls valid.
+    gps_unix_time_us: int = 0                # PGN 126992 date+time advanced to t; 0 until received
+    gps_new_data: int = 0                    # SEASLUG_GPS_NEW_DATA bits of this step (1 pos, 2 vel, 4 DOP)
+    active_leg: ActiveLeg | None = None      # None when not navigating
+    active_faults: tuple[str, ...] = ()      # fault triggers active now, in any mode (sorted)
+    nodes: dict[int, NodeReport] = field(default_factory=dict)   # node id -> latest 0x090
+    rudder_raw: RudderRaw | None = None      # None until 0x080 arrived
+    accel_mps2: tuple[float, float, float] = (math.nan, math.nan, math.nan)   # Tokimec 0x107, body x y z
+    tokimec_gps: TokimecGps | None = None    # None until one of 0x108-0x10A arrived
+    solar_voltage_v: float = math.nan        # PGN 127173, DC source 21 (solar array 1)
+    solar_current_a: float = math.nan
+    air_temp_c: float = math.nan             # PGN 130311 from the WSO100 (130310 where it carries air data)
+    air_pressure_pa: float = math.nan
+    air_humidity_pct: float = math.nan
+    drive_throttle: float = math.nan         # -1..1 last ordered to the ACS300 by whoever drives it; NaN unknown
 
 
 class VehicleCore(Protocol):

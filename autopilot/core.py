@@ -11,10 +11,10 @@ from typing import Sequence
 
 import can
 
-from autopilot.actuators import ActuatorOutput, rudder_calibration_frame
+from autopilot.actuators import THROTTLE_FULL_SCALE, UNSENT, ActuatorOutput, rudder_calibration_frame
 from autopilot.api import (
-    BatteryState, CommandResult, Event, EventKind, MissionFrame, MissionItem, Mode, ParameterTable,
-    Refusal, SubsystemHealth, VehicleSnapshot,
+    ActiveLeg, BatteryState, CommandResult, Event, EventKind, MissionFrame, MissionItem, Mode, NodeReport,
+    ParameterTable, Refusal, RudderRaw, SubsystemHealth, TokimecGps, VehicleSnapshot,
 )
 from autopilot.estimation.extrapolation import PositionExtrapolator
 from autopilot.estimation.gps_filter import FixVerdict, GpsFixFilter
@@ -33,7 +33,7 @@ from autopilot.mission.store import (
 from autopilot.modes.behaviours import NEUTRAL, Demand, make_modes
 from autopilot.params import ParameterStore
 from autopilot.sensing.decoding import SensorDecoder
-from autopilot.sensing.sensor_state import GNSS_MODE_2D, GNSS_MODE_3D, SUBSYSTEMS, SensorState
+from autopilot.sensing.sensor_state import GNSS_MODE_2D, GNSS_MODE_3D, NEVER, SUBSYSTEMS, SensorState
 
 NOMINAL_DT = 0.01
 # Fault triggers are evaluated at 20 Hz (all their thresholds are >= 0.5 s; an e-stop request acts at
@@ -114,6 +114,7 @@ class AutopilotCore:
         self.armed = True
         # guidance outputs
         self.aim = (math.nan, math.nan)
+        self.steer_leg: tuple[float, float, float, float] | None = None  # wp0 n, e, wp1 n, e being followed
         self.crosstrack = math.nan
         self.distance_to_wp = math.nan
         self.target_bearing = math.nan
@@ -342,6 +343,7 @@ class AutopilotCore:
     # ------------------------------------------------------------------ guidance (thesis §4.4)
     def _steer(self, wp0_n: float, wp0_e: float, wp1_n: float, wp1_e: float) -> Demand:
         g = self._g
+        self.steer_leg = (wp0_n, wp0_e, wp1_n, wp1_e)
         if not self.position_fix:
             self.a_cmd = 0.0
             return Demand(0.0, self._throttle())
@@ -460,6 +462,7 @@ class AutopilotCore:
             self.goto_target = None
         if old.is_autopilot_mode and not new.is_autopilot_mode:
             self.aim = (math.nan, math.nan)
+            self.steer_leg = None
             self.crosstrack = self.distance_to_wp = self.target_bearing = math.nan
             self.a_cmd = 0.0
         self.mode = new
@@ -646,4 +649,38 @@ class AutopilotCore:
                     for name in SUBSYSTEMS},
             batteries=batteries, wind_speed_mps=s.wind_speed_mps, wind_direction_rad=s.wind_dir_rad,
             water_depth_m=s.water_depth_m, water_temp_c=s.water_temp_c,
+            gps_unix_time_us=s.gps_time_us + round((t - s.gps_time_t) * 1e6) if s.gps_time_us else 0,
+            gps_new_data=(1 if s.gps_fix_t == t else 0) | (2 if s.gps_vel_t == t else 0)
+            | (4 if s.gps_dop_t == t else 0),
+            active_leg=self._active_leg(), active_faults=tuple(sorted(self.active_triggers)),
+            nodes={node: NodeReport(n.status, n.errors, n.cpu_load, n.temperature, n.voltage, n.t,
+                                    t - n.t <= g.limits.node_timeout) for node, n in s.nodes.items()},
+            rudder_raw=_rudder_raw(s.rudder_details), accel_mps2=(s.accel_x, s.accel_y, s.accel_z),
+            tokimec_gps=TokimecGps(s.tok_lat, s.tok_lon, s.tok_est_lat, s.tok_est_lon, s.tok_course, s.tok_speed,
+                                   s.tok_mag_bearing, s.tok_status) if s.tok_gps_t != NEVER else None,
+            solar_voltage_v=s.solar_v, solar_current_a=s.solar_a, air_temp_c=s.air_temp_c,
+            air_pressure_pa=s.air_pressure_pa, air_humidity_pct=s.air_humidity_ratio * 100.0,
+            drive_throttle=self._drive_throttle(),
         )
+
+    def _active_leg(self) -> ActiveLeg | None:
+        if self.steer_leg is None or self.frame is None:
+            return None
+        from_n, from_e, to_n, to_e = self.steer_leg
+        return ActiveLeg(from_n, from_e, to_n, to_e, *self.frame.to_global(from_n, from_e),
+                         *self.frame.to_global(to_n, to_e))
+
+    def _drive_throttle(self) -> float:
+        """What the ACS300 was last ordered: by the RC node while it overrides, else by this core."""
+        if self.rc_override:
+            return self.sensors.rc_throttle_raw / THROTTLE_FULL_SCALE
+        counts = self.output.throttle_counts
+        return math.nan if counts == UNSENT else counts / THROTTLE_FULL_SCALE
+
+
+def _rudder_raw(fields: dict | None) -> RudderRaw | None:
+    if fields is None:
+        return None
+    return RudderRaw(int(fields["pot_adc"]), int(fields["port_limit_adc"]), int(fields["starboard_limit_adc"]),
+                     bool(fields["port_limit_hit"]), bool(fields["starboard_limit_hit"]), bool(fields["enabled"]),
+                     bool(fields["calibrated"]), bool(fields["calibrating"]))

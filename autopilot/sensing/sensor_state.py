@@ -28,6 +28,7 @@ _RC_NODE = int(NodeId.RC)
 GNSS_MODE_2D = 1   # 129539 actualMode codes
 GNSS_MODE_3D = 2
 KELVIN = 273.15
+SOLAR_DC_SOURCE = 21   # 127173 DC source id of solar array 1, the only one the firmware keeps
 
 
 @dataclass(slots=True)
@@ -37,6 +38,9 @@ class NodeStatus:
     t: float
     status: int
     errors: int
+    cpu_load: int | None = None      # None = the node says not available
+    temperature: int | None = None
+    voltage: float | None = None
 
 
 class SensorState:
@@ -58,10 +62,18 @@ class SensorState:
         self.cog_rad = math.nan
         self.sog_mps = math.nan
         self.gps_vel_t = NEVER
+        self.gps_dop_t = NEVER
+        self.gps_time_us = 0          # 126992 date+time in unix microseconds, 0 until received
+        self.gps_time_t = NEVER
         # IMU (Tokimec)
         self.yaw = self.pitch = self.roll = math.nan
         self.rate_x = self.rate_y = self.rate_z = math.nan
         self.imu_rates_new = False
+        self.accel_x = self.accel_y = self.accel_z = math.nan
+        self.tok_lat = self.tok_lon = self.tok_est_lat = self.tok_est_lon = math.nan   # 0x108 / 0x109, rad
+        self.tok_course = self.tok_speed = self.tok_mag_bearing = math.nan             # 0x10A
+        self.tok_status = 0
+        self.tok_gps_t = NEVER
         # DST800
         self.water_speed_mps = math.nan
         self.water_depth_m = math.nan
@@ -71,6 +83,7 @@ class SensorState:
         self.rudder_details_ok = False      # 0x080 enabled and calibrated and not calibrating
         self.rudder_calibrating = False
         self.rudder_secondary_order = math.nan  # 127245 order from another node (the RC node)
+        self.rudder_details: dict | None = None  # latest decoded 0x080 fields
         # propeller drive
         self.prop_rpm = math.nan
         self.prop_status = 0
@@ -81,6 +94,10 @@ class SensorState:
         self.wind_speed_mps = math.nan
         self.wind_dir_rad = math.nan
         self.air_temp_c = math.nan
+        self.air_pressure_pa = math.nan
+        self.air_humidity_ratio = math.nan
+        self.solar_v = math.nan
+        self.solar_a = math.nan
 
     # ----- frame intake -----
     def apply(self, t: float, decoded: Decoded) -> None:
@@ -96,7 +113,8 @@ class SensorState:
     def _node_status(self, t: float, d: Decoded) -> None:
         node = d.fields["node_id"]
         status, errors = int(d.fields["status"]), int(d.fields["errors"])
-        self.nodes[node] = NodeStatus(t, status, errors)
+        self.nodes[node] = NodeStatus(t, status, errors, d.fields.get("cpu_load"), d.fields.get("temperature"),
+                                      d.fields.get("voltage"))
         if node == _RUDDER_NODE:
             ok = bool(status & _RUDDER_CALIBRATED) and not status & _RUDDER_CALIBRATING and errors == 0
             self.rudder_calibrating = bool(status & _RUDDER_CALIBRATING)
@@ -108,6 +126,7 @@ class SensorState:
         mode = d.fields.get("actualMode")
         self.gnss_mode = -1 if mode is None else int(mode)
         self.hdop = _num(d.fields.get("hdop"))
+        self.gps_dop_t = t
         self._seen("gps", t, self.gnss_mode in (GNSS_MODE_2D, GNSS_MODE_3D) and self.hdop == self.hdop)
 
     def _position(self, t: float, d: Decoded) -> None:
@@ -135,6 +154,10 @@ class SensorState:
             self.satellites = int(sats)
 
     def _gps_time(self, t: float, d: Decoded) -> None:
+        days, seconds = d.fields.get("date"), d.fields.get("time")
+        if days is not None and seconds is not None:
+            self.gps_time_us = round((days * 86400 + seconds) * 1e6)
+            self.gps_time_t = t
         self._seen("gps", t, False)
 
     def _imu_attitude(self, t: float, d: Decoded) -> None:
@@ -146,7 +169,22 @@ class SensorState:
         self.imu_rates_new = True
         self._seen("imu", t, True)
 
-    def _imu_other(self, t: float, d: Decoded) -> None:
+    def _imu_accel(self, t: float, d: Decoded) -> None:
+        self.accel_x, self.accel_y, self.accel_z = d.fields["x_accel"], d.fields["y_accel"], d.fields["z_accel"]
+        self._seen("imu", t, True)
+
+    def _tokimec_position(self, t: float, d: Decoded) -> None:
+        self.tok_lat, self.tok_lon, self.tok_gps_t = d.fields["latitude"], d.fields["longitude"], t
+        self._seen("imu", t, True)
+
+    def _tokimec_est_position(self, t: float, d: Decoded) -> None:
+        self.tok_est_lat, self.tok_est_lon, self.tok_gps_t = d.fields["latitude"], d.fields["longitude"], t
+        self._seen("imu", t, True)
+
+    def _tokimec_velocity(self, t: float, d: Decoded) -> None:
+        f = d.fields
+        self.tok_course, self.tok_speed, self.tok_mag_bearing = f["course"], f["speed"], f["magnetic_bearing"]
+        self.tok_status, self.tok_gps_t = int(f["tokimec_status"]), t
         self._seen("imu", t, True)
 
     def _water_speed(self, t: float, d: Decoded) -> None:
@@ -165,6 +203,11 @@ class SensorState:
         temp = d.fields.get("waterTemperature")
         if temp is not None:
             self.water_temp_c = float(temp) - KELVIN
+        air, pressure = d.fields.get("outsideAmbientAirTemperature"), d.fields.get("atmosphericPressure")
+        if air is not None:
+            self.air_temp_c = float(air) - KELVIN
+        if pressure is not None:
+            self.air_pressure_pa = float(pressure)
         self._seen("dst800", t, False)  # counts as enabled, not active (firmware_facts §2, 130310)
 
     def _rudder(self, t: float, d: Decoded) -> None:
@@ -179,6 +222,7 @@ class SensorState:
 
     def _rudder_details(self, t: float, d: Decoded) -> None:
         f = d.fields
+        self.rudder_details = f
         self.rudder_details_ok = bool(f["enabled"]) and bool(f["calibrated"]) and not f["calibrating"]
         self.rudder_calibrating = bool(f["calibrating"])
         self._seen("rudder", t, self.rudder_details_ok)
@@ -198,6 +242,13 @@ class SensorState:
             self.battery_v, self.battery_a = float(v), float(a)
         self._seen("power", t, valid)
 
+    def _dc_source(self, t: float, d: Decoded) -> None:
+        if d.fields.get("sourceId") != SOLAR_DC_SOURCE:
+            return
+        v, a = d.fields.get("voltage"), d.fields.get("current")
+        self.solar_v = math.nan if v is None else float(v)
+        self.solar_a = math.nan if a is None else float(a)
+
     def _wind(self, t: float, d: Decoded) -> None:
         speed, angle = d.fields.get("windSpeed"), d.fields.get("windAngle")
         if speed is not None:
@@ -209,10 +260,15 @@ class SensorState:
     def _environment2(self, t: float, d: Decoded) -> None:
         if d.source == _RUDDER_NODE:
             return  # the rudder node's box temperature is not weather data (firmware QUIRK, §2)
-        temp = d.fields.get("temperature")
+        temp, humidity, pressure = (d.fields.get("temperature"), d.fields.get("humidity"),
+                                    d.fields.get("atmosphericPressure"))
         if temp is not None:
             self.air_temp_c = float(temp) - KELVIN
-        self._seen("wso100", t, temp is not None)
+        if humidity is not None:
+            self.air_humidity_ratio = float(humidity)
+        if pressure is not None:
+            self.air_pressure_pa = float(pressure)
+        self._seen("wso100", t, temp is not None or humidity is not None or pressure is not None)
 
     # ----- health -----
     def enabled(self, name: str, t: float, timeout: float) -> bool:
@@ -250,10 +306,10 @@ _HANDLERS = {
     "PGN126992": SensorState._gps_time,
     "IMU_DATA": SensorState._imu_attitude,
     "ANG_VEL_DATA": SensorState._imu_rates,
-    "ACCEL_DATA": SensorState._imu_other,
-    "GPS_POS_DATA": SensorState._imu_other,
-    "GPS_EST_POS_DATA": SensorState._imu_other,
-    "GPS_VEL_DATA": SensorState._imu_other,
+    "ACCEL_DATA": SensorState._imu_accel,
+    "GPS_POS_DATA": SensorState._tokimec_position,
+    "GPS_EST_POS_DATA": SensorState._tokimec_est_position,
+    "GPS_VEL_DATA": SensorState._tokimec_velocity,
     "PGN128259": SensorState._water_speed,
     "PGN128267": SensorState._water_depth,
     "PGN130310": SensorState._environment,
@@ -262,6 +318,7 @@ _HANDLERS = {
     "ACS300_HEARTBEAT": SensorState._acs300_heartbeat,
     "ACS300_WR_PARAM": SensorState._acs300_write,
     "PGN127508": SensorState._battery,
+    "PGN127173": SensorState._dc_source,
     "PGN130306": SensorState._wind,
     "PGN130311": SensorState._environment2,
 }
