@@ -18,6 +18,7 @@ from functools import cache
 import can
 from nmea2000 import NMEA2000Decoder, NMEA2000Field, NMEA2000Message, backend, create_encoder
 from nmea2000._canboat import DecodeError, EncodeError, MessageCodec, Raw, can_id_compose, fast_packet_fragment
+from nmea2000.consts import FieldTypes
 from nmea2000.input_formats import N2KFormat
 
 from canbus import dc_source
@@ -40,6 +41,14 @@ _RAW_VALUE_TYPES = _LOOKUP_TYPES | {"TIME", "DATE"}
 _RESERVED_TYPES = {"RESERVED", "SPARE"}
 
 
+def _single_frame(pgn: int) -> bool:
+    return pgn != dc_source.PGN and not backend.is_fast_pgn(pgn)
+
+
+# Single-frame PGNs decode from one frame alone: a pure function of its id and bytes.
+SINGLE_FRAME_PGNS: frozenset[int] = frozenset(p for p in SUPPORTED_PGNS if _single_frame(p))
+
+
 class N2kEncodeError(ValueError):
     """Fields that cannot be sent as the requested PGN (unknown PGN or field, value out of range)."""
 
@@ -59,6 +68,7 @@ def field_ids(pgn: int) -> list[str]:
     return [f.id for f in _definition(pgn).fields if f.field_type not in _RESERVED_TYPES]
 
 
+@cache
 def pgn_name(pgn: int) -> str:
     """canboat's id of the PGN (e.g. 129025 -> "positionRapidUpdate")."""
     return dc_source.NAME if pgn == dc_source.PGN else _definition(pgn).id
@@ -216,21 +226,28 @@ class DecodedPgn:
     fields: dict[str, float | int | None] = field(default_factory=dict)
 
 
-def _decoded_field(field_id, _name, _description, _unit, value, raw_value, _quantity, field_type, _key):
-    """One field as the codec reports it, reduced to (id, plain value); None for a reserved field."""
-    name = field_type.name
-    if name in _RESERVED_TYPES:
-        return None
-    return field_id, raw_value if name in _RAW_VALUE_TYPES else value
+def _codec_field(*spec):
+    """A field as the codec reports it: (id, name, description, unit, value, raw_value, quantity, type, key)."""
+    return spec
+
+
+# Where a field's plain value is in `_codec_field`'s tuple, by canboat field type; None: left out (reserved).
+_PLAIN_VALUE_AT = {member: None if member.name in _RESERVED_TYPES else 5 if member.name in _RAW_VALUE_TYPES else 4
+                   for member in FieldTypes}
 
 
 def _plain_fields(*, fields, **_header) -> dict[str, float | int | None]:
-    return dict(f for f in fields if f is not None)
+    plain: dict[str, float | int | None] = {}
+    for f in fields:
+        at = _PLAIN_VALUE_AT[f[7]]
+        if at is not None:
+            plain[f[0]] = f[at]
+    return plain
 
 
 # nmea2000's own codec and canboat templates, handed plain callables instead of its message classes: the
 # same decode, without building an NMEA2000Message and its NMEA2000Fields only to read two attributes.
-_plain_codec = MessageCodec(lambda pgn_id: backend._template(pgn_id, "si"), _decoded_field, _plain_fields, "si")
+_plain_codec = MessageCodec(lambda pgn_id: backend._template(pgn_id, "si"), _codec_field, _plain_fields, "si")
 
 
 class N2kReceiver:

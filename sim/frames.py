@@ -58,16 +58,26 @@ class CustomFrame:
         self.frame_id = self._message.frame_id
         self.name = name
         self._compiled = _compile_layout(self._message)
+        self._last: tuple[dict, bytes] | None = None
+        # Equal values give equal bytes once scaled to integers; an IEEE float signal keeps -0.0 apart from 0.0.
+        self._repeats_reuse = not any(s.is_float for s in self._message.signals)
 
     def payload(self, **signals: float | int) -> bytes:
+        # Nodes repeat readings (a steady rudder, a status word): the last payload serves again.
+        last = self._last
+        if last is not None and last[0] == signals and self._repeats_reuse:
+            return last[1]
         if self._compiled is None:
-            return self._message.encode(signals, scaling=True, padding=False, strict=False)
-        layout, limits = self._compiled
-        raw = []
-        for name, to_raw, low, high in limits:
-            value = to_raw(signals[name])
-            raw.append(low if value < low else high if value > high else value)
-        return layout.pack(*raw)
+            data = self._message.encode(signals, scaling=True, padding=False, strict=False)
+        else:
+            layout, limits = self._compiled
+            raw = []
+            for name, to_raw, low, high in limits:
+                value = to_raw(signals[name])
+                raw.append(low if value < low else high if value > high else value)
+            data = layout.pack(*raw)
+        self._last = (signals, data)
+        return data
 
     def build(self, t: float, **signals: float | int) -> can.Message:
         return can.Message(timestamp=t, arbitration_id=self.frame_id, is_extended_id=False,

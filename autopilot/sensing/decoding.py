@@ -1,20 +1,22 @@
-"""The core's view of `canbus.frames.BusDecoder`, with a one-entry memo per custom frame id.
+"""The core's view of `canbus.frames.BusDecoder`, with a one-entry memo per frame id.
 
 Nodes repeat unchanged readings (a steady rudder, a constant propeller speed, a yaw rate of zero), and
-decoding a custom frame is a pure function of its id and bytes, so an 11-bit frame identical to the
-last one seen with its id reuses that decode. NMEA 2000 frames always go through the decoder (fast
-packets are stateful), and refused frames are always counted by it.
+decoding a custom frame or a single-frame PGN is a pure function of its id and bytes, so such a frame
+identical to the last one seen with its id reuses that decode. Fast packets always go through the
+decoder (they are stateful), and refused frames are always counted by it.
 """
 from __future__ import annotations
 
 import can
 
 from canbus.frames import BusDecoder, Decoded
+from canbus.n2k import SINGLE_FRAME_PGNS
 
 
 class SensorDecoder:
     def __init__(self) -> None:
         self.bus = BusDecoder()
+        # keyed by arbitration id alone: a memoised 29-bit id (PGN >= 126208) is never a valid 11-bit one
         self._last: dict[int, tuple[bytes, Decoded]] = {}
 
     @property
@@ -23,7 +25,8 @@ class SensorDecoder:
         return self.bus.rejected
 
     def decode(self, msg: can.Message) -> Decoded | None:
-        if msg.is_extended_id or msg.is_error_frame or msg.is_remote_frame:
+        if msg.is_error_frame or msg.is_remote_frame or (
+                msg.is_extended_id and (msg.arbitration_id >> 8) & 0x3FFFF not in SINGLE_FRAME_PGNS):
             return self.bus.decode(msg)
         data = bytes(msg.data)
         last = self._last.get(msg.arbitration_id)
