@@ -91,11 +91,14 @@ def controller_data_from_snapshot(mav, snapshot: VehicleSnapshot,
                                   segment: tuple[tuple[float, float], tuple[float, float]] | None = None):
     """CONTROLLER_DATA for one tick from what the core reports in its snapshot.
 
-    `segment` is the (from, to) leg in local north/east metres when the caller knows it. What the
-    snapshot does not carry is NaN (raw accelerations, the drive's reported throttle) or 0 (GPS
-    new-data bits), as the XML allows.
+    `segment` is the (from, to) leg in local north/east metres; by default the snapshot's active leg
+    (NaN when not navigating). `throttle` is what the drive was last ordered (NaN before any order).
     """
+    if segment is None and snapshot.active_leg is not None:
+        leg = snapshot.active_leg
+        segment = (leg.from_north_m, leg.from_east_m), (leg.to_north_m, leg.to_east_m)
     (last_n, last_e), (next_n, next_e) = segment if segment is not None else ((math.nan,) * 2, (math.nan,) * 2)
+    accel = snapshot.accel_mps2
     body = snapshot.body_rates_rps
     course = snapshot.course_rad
     speed = snapshot.ground_speed_mps
@@ -105,9 +108,9 @@ def controller_data_from_snapshot(mav, snapshot: VehicleSnapshot,
         next_wp_north=_finite(next_n), next_wp_east=_finite(next_e),
         yaw=_finite(snapshot.heading_rad), pitch=_finite(snapshot.pitch_rad), roll=_finite(snapshot.roll_rad),
         x_angle_vel=_finite(body[0]), y_angle_vel=_finite(body[1]), z_angle_vel=_finite(body[2]),
-        x_accel=math.nan, y_accel=math.nan, z_accel=math.nan,
+        x_accel=_finite(accel[0]), y_accel=_finite(accel[1]), z_accel=_finite(accel[2]),
         water_speed=_finite(snapshot.water_speed_mps),
-        new_gps_fix=0,
+        new_gps_fix=snapshot.gps_new_data & 0xFF,
         lat=_deg_e7(snapshot.lat_deg), lon=_deg_e7(snapshot.lon_deg),
         sog=_finite(speed), cog=_finite(course % (2 * math.pi) if math.isfinite(course) else course),
         hdop=_finite(snapshot.hdop),
@@ -122,7 +125,7 @@ def controller_data_from_snapshot(mav, snapshot: VehicleSnapshot,
         commanded_rudder_angle=_finite(snapshot.rudder_command_rad),
         commanded_throttle=_finite(snapshot.throttle_command),
         rudder_angle=_finite(snapshot.rudder_angle_rad),
-        throttle=math.nan,
+        throttle=_finite(snapshot.drive_throttle),
         prop_speed=_finite(snapshot.prop_rpm),
         mode=_MODE_VALUES[snapshot.mode.value],
         fault_flags=fault_flags(snapshot),

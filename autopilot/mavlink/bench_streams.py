@@ -3,7 +3,8 @@
     python -m autopilot.mavlink.bench_streams [--seconds 120]
 
 The services tick at 100 Hz in simulated time on a real `AutopilotCore` whose snapshot is replaced by
-a representative navigating one (Auto, 3D fix, both battery banks), so every stream has content.
+a representative navigating one (Auto, 3D fix, both battery banks, every node and raw sensor reporting),
+so every stream has content.
 Bytes are MAVLink 2 frames as pymavlink packs them (payload zero-truncation, 12 bytes framing,
 no signing; signing adds 13 bytes per frame). A full parameter download is timed per stream set too.
 """
@@ -15,7 +16,7 @@ from collections import Counter
 from dataclasses import replace
 
 import mavlink_dialect
-from autopilot.api import Mode
+from autopilot.api import ActiveLeg, Mode, NodeReport, RudderRaw, TokimecGps
 from autopilot.core import AutopilotCore
 
 from .services import MavlinkServices
@@ -40,7 +41,15 @@ class NavigatingCore(AutopilotCore):
                        north_m=120.0, east_m=-40.0, position_fix=True, gps_fix_type=3, satellites=9, hdop=0.9,
                        heading_rad=1.2, course_rad=1.25, ground_speed_mps=1.6, water_speed_mps=1.5,
                        home=(36.9630, -122.0030), mission_current=2, mission_count=6, crosstrack_m=2.4,
-                       distance_to_waypoint_m=85.0, target_bearing_rad=1.1, aim_point_ne=(140.0, -30.0))
+                       distance_to_waypoint_m=85.0, target_bearing_rad=1.1, aim_point_ne=(140.0, -30.0),
+                       gps_unix_time_us=1_427_475_600_000_000,
+                       active_leg=ActiveLeg(60.0, -80.0, 200.0, 10.0, 36.9635, -122.0039, 36.9648, -122.0029),
+                       nodes={node: NodeReport(1, 0, 20, 30, 12.7, snap.t, True) for node in (2, 3, 4, 5, 6)},
+                       rudder_raw=RudderRaw(2100, 3500, 500, False, False, True, True, False),
+                       accel_mps2=(0.2, -0.1, 9.8), body_rates_rps=(0.01, -0.02, 0.05),
+                       tokimec_gps=TokimecGps(0.6451, -2.1293, 0.6451, -2.1293, 1.25, 1.6, 1.2, 0x7E60),
+                       solar_voltage_v=17.5, solar_current_a=0.68, air_temp_c=16.0, air_pressure_pa=101_600.0,
+                       air_humidity_pct=75.0)
 
 
 def measure(stream_set: str, seconds: float) -> tuple[Counter, Counter]:

@@ -1,18 +1,23 @@
 """Telemetry streams: messages built from the core's `VehicleSnapshot` alone, scheduled per stream set.
 
 Stream sets (Hz per message). Byte rates measured by `python -m autopilot.mavlink.bench_streams`
-(MAVLink 2, unsigned / signed, navigating in Auto, including HEARTBEAT and the 30 s STATUSTEXT):
+(MAVLink 2, unsigned / signed, navigating in Auto with every node and raw sensor reporting, including
+HEARTBEAT and the 30 s STATUSTEXT):
 - "radio": sized for a 57600-baud SiK radio (5760 B/s raw, about 3-4 kB/s usable after ECC and
   duty cycle, anchors A3). Budget 1.5 kB/s for streams, leaving the rest for parameter (50/s,
   1.85 kB/s while a list downloads) and mission transfers, STATUSTEXT and the uplink (QGC's joystick
-  alone is about 0.8 kB/s). Measured 823 B/s (1171 B/s signed).
+  alone is about 0.8 kB/s). Measured 1050 B/s (1450 B/s signed), of which RUDDER_RAW 20, TOKIMEC 54,
+  NODE_STATUS 54, WAYPOINT_STATUS 44 B/s.
 - "satellite": for a 1200 bit/s modem (150 B/s, thesis future work 5): HEARTBEAT, position every
   5 s, status, navigation progress and the one-message HIGH_LATENCY2 summary every 10 s, batteries
   every 20 s, parameters at 1/s.
-  Measured 48.9 B/s (71.5 B/s signed), leaving room for commands, mission items and STATUSTEXT.
+  Measured 49.2 B/s (72.0 B/s signed), leaving room for commands, mission items and STATUSTEXT.
 - "full": everything at the rates QGC's ArduPilot plugin asks for (loopback / SITL). Measured
-  1386 B/s (1959 B/s signed).
-The SeaSlug dialect messages keep the firmware's ground-station rates (firmware_facts §4.1) in "radio".
+  1685 B/s (2310 B/s signed).
+The SeaSlug dialect messages keep the firmware's ground-station rates (firmware_facts §4.1) in "radio"
+and "full": RUDDER_RAW, WSO100, DST800, TOKIMEC, NODE_STATUS, WAYPOINT_STATUS, BASIC_STATE2 1 Hz,
+MAIN_POWER 2 Hz. One that has no data yet (RUDDER_RAW before 0x080, TOKIMEC before IMU attitude) is
+left out rather than sent as zeros.
 SET_MESSAGE_INTERVAL and REQUEST_DATA_STREAM change the rates at run time; REQUEST_MESSAGE sends one.
 """
 from __future__ import annotations
@@ -20,7 +25,8 @@ from __future__ import annotations
 import math
 from typing import Any, Callable
 
-from autopilot.api import Mode, VehicleSnapshot
+from autopilot.api import Mode, NodeReport, VehicleSnapshot
+from canbus.nodes import NodeId, PrimaryError, PrimaryStatus, RudderStatus
 from mavlink_dialect import modes, units
 
 from .context import SEVERITY_WARNING, Outgoing, ServiceContext, seaslug_mode
@@ -28,6 +34,26 @@ from .identity import IdentityService
 
 UINT16_UNKNOWN = 65535
 INT16_UNKNOWN = 32767
+UINT8_UNKNOWN = 255
+INT8_UNKNOWN = 127
+LIMIT_SENSOR_ABSENT = 0xFF      # RUDDER_RAW: the rudder has no centre limit switch
+# Tokimec integer scales (seaslug.xml TOKIMEC): counts per rad, rad/s, m/s^2, m/s
+ANGLE_COUNTS, RATE_COUNTS, ACCEL_COUNTS, SPEED_COUNTS, LATLON_COUNTS = 2 ** 13, 2 ** 12, 2 ** 8, 2 ** 6, 2 ** 29
+# NODE_STATUS field prefix -> node id (the primary is this autopilot: its words come from the snapshot)
+NODE_STATUS_NODES = (("hil", NodeId.HIL), ("imu", NodeId.IMU), ("power", NodeId.POWER), ("primary", NodeId.PRIMARY),
+                     ("rc", NodeId.RC), ("rudder", NodeId.RUDDER))
+# fault trigger -> the firmware primary's error bit for it (firmware_facts 3.2); "prop stalled" has none
+PRIMARY_ERROR_BITS = {
+    "gcs silent": PrimaryError.GCS_DISCONNECTED,
+    "gps lost": PrimaryError.GPS_DISCONNECTED,
+    "gps bad": PrimaryError.GPS_DISCONNECTED,
+    "dst800 lost": PrimaryError.DST800_DISCONNECTED,
+    "emergency stop": PrimaryError.ESTOP_OR_ACS300_DISCONNECTED,
+    "prop lost": PrimaryError.ESTOP_OR_ACS300_DISCONNECTED,
+    "imu lost": PrimaryError.IMU_DISCONNECTED,
+    "rudder lost": PrimaryError.RUDDER_DISCONNECTED,
+    "rudder stalled": PrimaryError.RUDDER_ERRORS,
+}
 
 # health key -> SYS_STATUS sensor bits it stands for
 SENSOR_BITS = {
@@ -63,6 +89,7 @@ STREAM_SETS: dict[str, dict[str, float]] = {
         "NAV_CONTROLLER_OUTPUT": 2, "MISSION_CURRENT": 1, "HOME_POSITION": 0.2, "BATTERY_STATUS": 0.5,
         "SYSTEM_TIME": 1, "EXTENDED_SYS_STATE": 1, "CURRENT_MODE": 0.5,
         "MAIN_POWER": 2, "WSO100": 1, "DST800": 1, "BASIC_STATE2": 1,
+        "RUDDER_RAW": 1, "TOKIMEC": 1, "NODE_STATUS": 1, "WAYPOINT_STATUS": 1,
     },
     "satellite": {
         "GLOBAL_POSITION_INT": 0.2, "SYS_STATUS": 0.1, "NAV_CONTROLLER_OUTPUT": 0.1,
@@ -73,6 +100,7 @@ STREAM_SETS: dict[str, dict[str, float]] = {
         "NAV_CONTROLLER_OUTPUT": 2, "MISSION_CURRENT": 1, "HOME_POSITION": 0.5, "BATTERY_STATUS": 1,
         "SYSTEM_TIME": 1, "EXTENDED_SYS_STATE": 1, "CURRENT_MODE": 0.5,
         "MAIN_POWER": 2, "WSO100": 1, "DST800": 1, "BASIC_STATE2": 1,
+        "RUDDER_RAW": 1, "TOKIMEC": 1, "NODE_STATUS": 1, "WAYPOINT_STATUS": 1,
     },
 }
 
@@ -84,8 +112,8 @@ DATA_STREAMS: dict[str, tuple[str, ...]] = {
     "MAV_DATA_STREAM_EXTRA2": ("VFR_HUD",),
     "MAV_DATA_STREAM_EXTRA3": ("BATTERY_STATUS", "SYSTEM_TIME", "EXTENDED_SYS_STATE", "HOME_POSITION",
                                "CURRENT_MODE"),
-    "MAV_DATA_STREAM_RAW_SENSORS": ("MAIN_POWER", "WSO100", "DST800"),
-    "MAV_DATA_STREAM_RAW_CONTROLLER": ("BASIC_STATE2",),
+    "MAV_DATA_STREAM_RAW_SENSORS": ("MAIN_POWER", "WSO100", "DST800", "RUDDER_RAW", "TOKIMEC"),
+    "MAV_DATA_STREAM_RAW_CONTROLLER": ("BASIC_STATE2", "NODE_STATUS", "WAYPOINT_STATUS"),
 }
 
 
@@ -125,6 +153,14 @@ def _wrap_pi(angle: float) -> float:
     return math.remainder(angle, math.tau) if math.isfinite(angle) else 0.0
 
 
+def _counts(value: float, per_unit: int, bits: int = 16) -> int:
+    """An SI reading as the sensor's signed integer (saturating); 0 when unknown, as the firmware sent."""
+    if not math.isfinite(value):
+        return 0
+    top = (1 << (bits - 1)) - 1
+    return min(max(round(value * per_unit), -top - 1), top)
+
+
 def _milli(value: float, limit: int = UINT16_UNKNOWN - 1) -> int:
     """Volts/amps -> mV/mA uint16, UINT16_MAX when unknown or out of range."""
     if not math.isfinite(value) or value < 0 or value * 1000 > limit:
@@ -145,6 +181,8 @@ class TelemetryService:
             "BATTERY_STATUS": self._battery_status, "SYSTEM_TIME": self._system_time,
             "EXTENDED_SYS_STATE": self._extended_sys_state, "MAIN_POWER": self._main_power,
             "WSO100": self._wso100, "DST800": self._dst800, "BASIC_STATE2": self._basic_state2,
+            "RUDDER_RAW": self._rudder_raw, "TOKIMEC": self._tokimec, "NODE_STATUS": self._node_status,
+            "WAYPOINT_STATUS": self._waypoint_status,
             "CURRENT_MODE": lambda snap: [identity.current_mode(snap)],
             "HIGH_LATENCY2": self._high_latency2,
         }
@@ -320,8 +358,8 @@ class TelemetryService:
         return out
 
     def _system_time(self, snap: VehicleSnapshot) -> list[Any]:
-        # The core has no wall clock (functional core rule); 0 = unix time unknown.
-        return [self.ctx.mav.system_time_encode(0, round(snap.t * 1000))]
+        # Unix time comes from the GPS (PGN 126992), never the wall clock; 0 = not received yet.
+        return [self.ctx.mav.system_time_encode(max(snap.gps_unix_time_us, 0), round(snap.t * 1000))]
 
     def _extended_sys_state(self, snap: VehicleSnapshot) -> list[Any]:
         m = self.ctx.mavlink
@@ -374,12 +412,16 @@ class TelemetryService:
         def vi(bank):
             return (_milli(bank.voltage_v), _milli(bank.current_a)) if bank else (UINT16_UNKNOWN, UINT16_UNKNOWN)
 
-        # The solar charger reading is not part of the core snapshot: reported unknown.
-        return [self.ctx.mav.main_power_encode(*vi(electronics), *vi(actuators), UINT16_UNKNOWN, UINT16_UNKNOWN)]
+        def solar(value):  # the firmware reports a negative charger reading (night) as 0
+            return _milli(0.0 if value < 0.0 else value)
+
+        return [self.ctx.mav.main_power_encode(*vi(electronics), *vi(actuators), solar(snap.solar_voltage_v),
+                                               solar(snap.solar_current_a))]
 
     def _wso100(self, snap: VehicleSnapshot) -> list[Any]:
         return [self.ctx.mav.wso100_encode(_f32(snap.wind_speed_mps), _f32(snap.wind_direction_rad),
-                                           math.nan, math.nan, math.nan)]
+                                           _f32(snap.air_temp_c), _f32(snap.air_pressure_pa / 1000.0),
+                                           _f32(snap.air_humidity_pct))]
 
     def _dst800(self, snap: VehicleSnapshot) -> list[Any]:
         return [self.ctx.mav.dst800_encode(_f32(snap.water_speed_mps), _f32(snap.water_temp_c), _f32(snap.water_depth_m))]
@@ -399,3 +441,83 @@ class TelemetryService:
             rudder_mrad if secondary else math.nan, rudder_mrad, _f32(snap.rudder_angle_rad),
             throttle if auto else 0, throttle if primary else 0, throttle if secondary else 0, throttle,
             rpm, _f32(snap.lateral_accel_cmd), *l2)]
+
+    def _rudder_raw(self, snap: VehicleSnapshot) -> list[Any]:
+        raw = snap.rudder_raw
+        if raw is None:
+            return []  # no 0x080 yet: zeros would read as a pot at its end stop
+        # Port and starboard limit values as the rudder node sent them (the firmware swapped them: QUIRK).
+        return [self.ctx.mav.rudder_raw_encode(raw.pot_adc, int(raw.port_limit_hit), LIMIT_SENSOR_ABSENT,
+                                               int(raw.starboard_limit_hit), raw.port_limit_adc,
+                                               raw.starboard_limit_adc)]
+
+    def _tokimec(self, snap: VehicleSnapshot) -> list[Any]:
+        if not math.isfinite(snap.heading_rad):
+            return []  # no Tokimec attitude received
+        p, q, r = snap.body_rates_rps
+        ax, ay, az = snap.accel_mps2
+        gps = snap.tokimec_gps
+        if gps is None:
+            lat = lon = est_lat = est_lon = course = speed = bearing = math.nan
+            status = 0
+        else:
+            lat, lon, est_lat, est_lon = gps.latitude_rad, gps.longitude_rad, gps.est_latitude_rad, gps.est_longitude_rad
+            course, speed, bearing, status = gps.course_rad, gps.speed_mps, gps.magnetic_bearing_rad, gps.status
+        return [self.ctx.mav.tokimec_encode(
+            _counts(snap.heading_rad, ANGLE_COUNTS), _counts(snap.pitch_rad, ANGLE_COUNTS),
+            _counts(snap.roll_rad, ANGLE_COUNTS), _counts(p, RATE_COUNTS), _counts(q, RATE_COUNTS),
+            _counts(r, RATE_COUNTS), _counts(ax, ACCEL_COUNTS), _counts(ay, ACCEL_COUNTS), _counts(az, ACCEL_COUNTS),
+            _counts(bearing, ANGLE_COUNTS), _counts(lat, LATLON_COUNTS, 32), _counts(lon, LATLON_COUNTS, 32),
+            _counts(est_lat, LATLON_COUNTS, 32), _counts(est_lon, LATLON_COUNTS, 32), _counts(course, ANGLE_COUNTS),
+            _counts(speed, SPEED_COUNTS), status - 0x10000 if status >= 0x8000 else status)]  # int16 field, uint16 word
+
+    def _node_status(self, snap: VehicleSnapshot) -> list[Any]:
+        """Each node's latest 0x090 words and health; a node silent for NODE_TIMEOUT reads as invalid."""
+        fields: list[int] = []
+        for _, node in NODE_STATUS_NODES:
+            if node is NodeId.PRIMARY:
+                fields += [*self._primary_words(snap), INT8_UNKNOWN, UINT8_UNKNOWN, UINT8_UNKNOWN]
+                continue
+            report = snap.nodes.get(int(node))
+            fields += _node_fields(report if report is not None and report.fresh else None)
+        return [self.ctx.mav.node_status_encode(*fields)]
+
+    @staticmethod
+    def _primary_words(snap: VehicleSnapshot) -> tuple[int, int]:
+        """This autopilot's own status and error words, in the firmware primary's bit layout."""
+        status = int(PrimaryStatus.AUTOMODE) if snap.mode in (Mode.AUTO, Mode.RETURN) else 0
+        errors = 0
+        for trigger in snap.active_faults:
+            errors |= int(PRIMARY_ERROR_BITS.get(trigger, 0))
+        if snap.rc_override:
+            errors |= PrimaryError.MANUAL_OVERRIDE
+        if snap.mode is Mode.RETURN:
+            errors |= PrimaryError.RTB_ENGAGED
+        rudder = snap.nodes.get(int(NodeId.RUDDER))
+        if rudder is not None and rudder.fresh:
+            if rudder.status & RudderStatus.CALIBRATING:
+                errors |= PrimaryError.RUDDER_CALIBRATING
+            elif not rudder.status & RudderStatus.CALIBRATED:
+                errors |= PrimaryError.RUDDER_UNCALIBRATED
+        return status, int(errors)
+
+    def _waypoint_status(self, snap: VehicleSnapshot) -> list[Any]:
+        leg = snap.active_leg
+        if leg is None:
+            return [self.ctx.mav.waypoint_status_encode(*(math.nan,) * 8)]
+        return [self.ctx.mav.waypoint_status_encode(
+            _f32(leg.from_lat_deg), _f32(leg.from_lon_deg), _f32(leg.from_north_m), _f32(leg.from_east_m),
+            _f32(leg.to_lat_deg), _f32(leg.to_lon_deg), _f32(leg.to_north_m), _f32(leg.to_east_m))]
+
+
+def _node_fields(report: NodeReport | None) -> list[int]:
+    """status, errors, temperature, load, voltage (0.1 V) of one NODE_STATUS entry; sentinels when unknown."""
+    if report is None:
+        return [0, 0, INT8_UNKNOWN, UINT8_UNKNOWN, UINT8_UNKNOWN]
+    temperature = report.temperature_c if report.temperature_c is not None and -128 <= report.temperature_c < 127 \
+        else INT8_UNKNOWN
+    load = report.cpu_load_pct if report.cpu_load_pct is not None and 0 <= report.cpu_load_pct < 255 else UINT8_UNKNOWN
+    volts = report.voltage_v
+    decivolts = round(volts * 10) if volts is not None and math.isfinite(volts) and 0 <= volts * 10 < 254.5 \
+        else UINT8_UNKNOWN
+    return [report.status & 0xFFFF, report.errors & 0xFFFF, temperature, load, decivolts]

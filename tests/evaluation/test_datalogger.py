@@ -187,4 +187,37 @@ def test_a_core_snapshot_becomes_the_ticks_controller_data(tmp_path):
     assert normal.commanded_rudder_angle == np.float32(snapshot.rudder_command_rad)
     assert normal.fault_flags == 0
     assert fault.mode == 4 and fault.fault_flags == 0x0800 | (1 << 16) | (1 << 31)
-    assert math.isnan(normal.throttle)  # the snapshot does not carry the drive's reported throttle
+    assert normal.throttle == np.float32(snapshot.drive_throttle)   # what the drive was last ordered
+    assert normal.z_accel == np.float32(snapshot.accel_mps2[2]) and normal.z_accel > 9.0   # gravity at rest
+    assert math.isnan(normal.last_wp_north) and math.isnan(normal.next_wp_east)   # not navigating
+
+
+def test_controller_data_carries_the_active_leg_and_gps_new_data(tmp_path):
+    import numpy as np
+
+    from evaluation.lockstep import Lockstep
+    from evaluation.runner import EvaluationSpec, make_core, make_plant, resolve_mission
+    from autopilot.estimation.local_frame import LocalFrame
+
+    _name, _mission, start = resolve_mission("trapezoid")
+    core = make_core()
+    lock = Lockstep(make_plant(EvaluationSpec(), start), core)
+    assert lock.run_until_true(lambda: core.auto_readiness(lock.t) == "", 60.0)
+    frame = LocalFrame(*core.snapshot().home)
+    wp0, wp1 = frame.to_global(0.0, 0.0), frame.to_global(300.0, 100.0)
+    lock.upload_waypoints([wp0, wp1])
+    assert lock.start_mission(1).accepted
+    snapshots = []
+    lock.run_for(3.0, lambda ls, t: snapshots.append(ls.core.snapshot()))
+    with Datalogger(tmp_path, epoch_s=EPOCH, fsync=False) as logger:
+        for snap in snapshots:
+            logger.record_tick(snap.t, snap)
+        path = logger.path
+    records = read_log(path)
+    assert len(records) == len(snapshots)
+    last, leg = records[-1], snapshots[-1].active_leg
+    assert (last.next_wp_north, last.next_wp_east) == (np.float32(leg.to_north_m), np.float32(leg.to_east_m))
+    assert (last.next_wp_north, last.next_wp_east) == (pytest.approx(300.0, abs=0.01), pytest.approx(100.0, abs=0.01))
+    assert (last.last_wp_north, last.last_wp_east) == (np.float32(leg.from_north_m), np.float32(leg.from_east_m))
+    assert {r.new_gps_fix for r in records} == {s.gps_new_data for s in snapshots} and any(r.new_gps_fix for r in records)
+    assert last.throttle == pytest.approx(snapshots[-1].throttle_command, abs=1e-3)
