@@ -259,6 +259,7 @@ class N2kReceiver:
 
     def __init__(self, pgns: Iterable[int] = SUPPORTED_PGNS) -> None:
         self.pgns = frozenset(pgns)
+        self._single_frame_pgns = frozenset(p for p in self.pgns if _single_frame(p))
         self._assembler = FastPacketAssembler()
         self.last_rejection: str | None = None
 
@@ -270,16 +271,16 @@ class N2kReceiver:
         if pgn not in self.pgns:
             return self._reject("unsupported_pgn")
         data = bytes(msg.data)
-        if pgn == dc_source.PGN or backend.is_fast_pgn(pgn):
+        if pgn in self._single_frame_pgns:
+            if len(data) != 8:
+                return self._reject("wrong_dlc")
+            payload = data
+        else:
             result = self._assembler.push(pgn, source, data)
             self.last_rejection = result.rejection
             if result.payload is None:
                 return None
             payload = result.payload
-        elif len(data) != 8:
-            return self._reject("wrong_dlc")
-        else:
-            payload = data
         fields = self._decode_payload(pgn, payload, source, destination, priority)
         if fields is None:
             return self._reject("undecodable_payload")

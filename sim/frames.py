@@ -63,6 +63,13 @@ class CustomFrame:
         self._repeats_reuse = not any(s.is_float for s in self._message.signals)
 
     def payload(self, **signals: float | int) -> bytes:
+        return self._payload(signals)
+
+    def build(self, t: float, **signals: float | int) -> can.Message:
+        return can.Message(timestamp=t, arbitration_id=self.frame_id, is_extended_id=False,
+                           data=self._payload(signals), check=False)
+
+    def _payload(self, signals: dict[str, float | int]) -> bytes:
         # Nodes repeat readings (a steady rudder, a status word): the last payload serves again.
         last = self._last
         if last is not None and last[0] == signals and self._repeats_reuse:
@@ -78,10 +85,6 @@ class CustomFrame:
             data = layout.pack(*raw)
         self._last = (signals, data)
         return data
-
-    def build(self, t: float, **signals: float | int) -> can.Message:
-        return can.Message(timestamp=t, arbitration_id=self.frame_id, is_extended_id=False,
-                           data=self.payload(**signals), check=False)
 
 
 def pgn_frames(t: float, pgn: int, fields: dict, source: int) -> Sequence[can.Message]:
