@@ -1,7 +1,9 @@
 """Performance figures of the control loop and links, each measured here and now (printed, never asserted).
 
 - `lockstep_figures`: the core's step compute time per tick (median, p99) while it flies a mission
-  against the plant, and the full-stack lockstep speed-up (plant + core + CAN codecs per simulated s).
+  against the plant, the mean wall time per tick of the plant's and the core's steps, the lockstep
+  speed-up over process CPU time (steadier than wall time on a shared machine), and the full-stack
+  lockstep speed-up of `evaluate` (plant + core + CAN codecs per simulated s of wall time).
 - `realtime_figures`: the lead's `AutopilotShell` at 100 Hz for a few seconds against the plant on
   an in-process python-can `virtual` bus, with a loopback MAVLink link and the datalogger wired in:
   loop lateness (median, p99), skipped ticks, and the CPU share of the autopilot's steps and of the
@@ -23,6 +25,23 @@ from evaluation.runner import (FIX_TIMEOUT_S, GCS_HEARTBEAT_TICKS, PERIOD_S, Eva
                                make_plant, evaluate, mission_items, resolve_mission)
 
 
+class _TimedPlant:
+    """The plant with the total wall time of its steps summed; everything else passes through."""
+
+    def __init__(self, plant) -> None:
+        self._plant = plant
+        self.seconds = 0.0
+
+    def step(self, t: float, frames):
+        started = time.perf_counter()
+        sensor_frames = self._plant.step(t, frames)
+        self.seconds += time.perf_counter() - started
+        return sensor_frames
+
+    def __getattr__(self, name: str):
+        return getattr(self._plant, name)
+
+
 class _TimedCore:
     """The core with the compute time of each `step` recorded; everything else passes through."""
 
@@ -41,20 +60,28 @@ class _TimedCore:
 
 
 def lockstep_figures(mission: str = "trapezoid", seconds: float = 300.0) -> dict[str, float]:
-    """Core step compute time in Auto, and the speed-up of a full `evaluate` over `seconds` of mission."""
+    """Core step compute time in Auto, where a tick's time goes, and the speed-up of a full `evaluate`
+    over `seconds` of mission."""
     _name, waypoints, start = resolve_mission(mission)
     core = make_core()
     timed = _TimedCore(core, TimingStats())
-    lock = Lockstep(make_plant(EvaluationSpec(mission=mission), start), timed, PERIOD_S)
+    plant = _TimedPlant(make_plant(EvaluationSpec(mission=mission), start))
+    lock = Lockstep(plant, timed, PERIOD_S)
     lock.upload(mission_items(waypoints))
     lock.run_until_true(lambda: core.snapshot().position_fix, FIX_TIMEOUT_S)
     core.set_actuators_enabled(lock.t, True)
     lock.start_mission(0)
     timed.stats = TimingStats(capacity=round(seconds / PERIOD_S))  # only the steps in Auto count
+    plant.seconds = 0.0
+    cpu_start = time.process_time()
     lock.run_for(seconds)
+    cpu = time.process_time() - cpu_start
+    ticks, core_s = timed.stats.steps, timed.stats.compute_s
     summary = timed.stats.summary()
     record = evaluate(EvaluationSpec(mission=mission, horizon_s=seconds))
     return {"control_step_median_ms": summary["compute_median_ms"], "control_step_p99_ms": summary["compute_p99_ms"],
+            "plant_step_mean_us": plant.seconds / ticks * 1e6, "core_step_mean_us": sum(core_s) / len(core_s) * 1e6,
+            "lockstep_cpu_speedup": seconds / cpu,
             "lockstep_speedup": record.summary()["speedup"], "lockstep_mission_s": record.duration_s}
 
 

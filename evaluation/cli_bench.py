@@ -21,6 +21,9 @@ def run(args: argparse.Namespace) -> int:
     lockstep = lockstep_figures(seconds=args.lockstep_seconds)
     print(f"control step (core.step in Auto, trapezoid): median {lockstep['control_step_median_ms']:.3f} ms, "
           f"p99 {lockstep['control_step_p99_ms']:.3f} ms")
+    print(f"per 10 ms tick in Auto: plant step {lockstep['plant_step_mean_us']:.1f} us, core step "
+          f"{lockstep['core_step_mean_us']:.1f} us (means); lockstep speed-up over process CPU time "
+          f"{lockstep['lockstep_cpu_speedup']:.0f}x")
     print(f"lockstep speed-up (plant + core + CAN codecs, {lockstep['lockstep_mission_s']:.0f} s of mission): "
           f"{lockstep['lockstep_speedup']:.0f}x real time")
     rt = realtime_figures(args.realtime_seconds)
