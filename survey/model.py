@@ -18,36 +18,18 @@ import numpy as np
 
 from survey import geodesy
 
-# MAV_FRAME numbers (MAVLink common.xml)
-FRAME_GLOBAL = 0
-FRAME_LOCAL_NED = 1
-FRAME_MISSION = 2
-FRAME_GLOBAL_RELATIVE_ALT = 3
-FRAME_GLOBAL_INT = 5
-FRAME_GLOBAL_RELATIVE_ALT_INT = 6
-FRAME_LOCAL_OFFSET_NED = 7
-GLOBAL_FRAMES = frozenset({FRAME_GLOBAL, FRAME_GLOBAL_RELATIVE_ALT, FRAME_GLOBAL_INT, FRAME_GLOBAL_RELATIVE_ALT_INT})
-LOCAL_FRAMES = frozenset({FRAME_LOCAL_NED, FRAME_LOCAL_OFFSET_NED})
+from mavlink_dialect.frames import (  # noqa: F401  (re-exported: survey.formats reads them from here)
+    FRAME_GLOBAL, FRAME_GLOBAL_INT, FRAME_GLOBAL_RELATIVE_ALT, FRAME_GLOBAL_RELATIVE_ALT_INT, FRAME_LOCAL_NED,
+    FRAME_LOCAL_OFFSET_NED, FRAME_MISSION, GLOBAL_FRAMES, LOCAL_FRAMES, int_scale as item_int_scale,
+)
 
 # MAV_CMD numbers of the navigation commands that carry a position in x, y
 CMD_NAV_WAYPOINT = 16
 POSITION_COMMANDS = frozenset({16, 17, 18, 19, 21, 82})  # WAYPOINT, LOITER_UNLIM/TURNS/TIME, LAND, SPLINE_WAYPOINT
 
-GLOBAL_SCALE = 1e7  # MISSION_ITEM_INT x, y for global frames: degrees * 1e7
-LOCAL_SCALE = 1e4  # MISSION_ITEM_INT x, y for local frames: metres * 1e4
-
 
 class MissionError(ValueError):
     """A mission that cannot be used; the message is one sentence saying which item and why."""
-
-
-def item_int_scale(frame: int) -> float:
-    """Factor MISSION_ITEM_INT applies to x, y: 1e7 for global frames, 1e4 for local ones, else 1."""
-    if frame in GLOBAL_FRAMES:
-        return GLOBAL_SCALE
-    if frame in LOCAL_FRAMES:
-        return LOCAL_SCALE
-    return 1.0
 
 
 def _float32(value: float) -> float:

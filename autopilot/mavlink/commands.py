@@ -15,10 +15,11 @@ from typing import Any, Callable, Hashable
 
 from autopilot.api import CommandResult, Mode, Refusal
 from mavlink_dialect import modes
+from mavlink_dialect.frames import GLOBAL_FRAMES, int_scale
 
 from .context import Outgoing, ServiceContext, core_mode
 from .identity import IdentityService
-from .missions import GLOBAL_FRAMES, LOCAL_FRAMES, MissionService
+from .missions import MissionService
 from .parameters import ParameterService
 from .telemetry import TelemetryService
 
@@ -56,7 +57,7 @@ class Command:
 
     @staticmethod
     def from_int(msg: Any, peer: Hashable) -> "Command":
-        scale = 1e7 if msg.frame in GLOBAL_FRAMES else 1e4 if msg.frame in LOCAL_FRAMES else 1.0
+        scale = int_scale(msg.frame)
         return Command(msg.command, (msg.param1, msg.param2, msg.param3, msg.param4, msg.x / scale,
                                      msg.y / scale, msg.z), msg.frame,
                        (msg.get_srcSystem(), msg.get_srcComponent()), peer)

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Hashable
 
 from autopilot.api import CommandResult, MissionItem, MissionResult, Refusal
+from mavlink_dialect.frames import FRAME_GLOBAL, FRAME_GLOBAL_INT, GLOBAL_FRAMES, int_scale
 
 from .context import SEVERITY_WARNING, Outgoing, ServiceContext
 
@@ -32,38 +33,22 @@ INT32_MAX = 2**31 - 1
 
 MAV_CMD_NAV_WAYPOINT = 16
 GUIDED_GOTO = 2   # MISSION_ITEM.current value ArduPilot uses for "go to this point now"
-GLOBAL_FRAMES = frozenset({0, 3, 5, 6, 10, 11})   # x, y in degrees (degE7 on the *_INT messages)
-HOME_FRAMES = frozenset({0, 5})                   # GLOBAL(_INT): absolute altitude, as a home position is
-LOCAL_FRAMES = frozenset({1, 7, 8, 9})            # x, y in metres (m * 1e4 on the *_INT messages)
+HOME_FRAMES = frozenset({FRAME_GLOBAL, FRAME_GLOBAL_INT})  # absolute altitude, as a home position is
 
 
 def _from_wire(value: float, frame: int, is_int: bool) -> float:
-    if not is_int:
-        return float(value)
-    if frame in GLOBAL_FRAMES:
-        return value / 1e7
-    if frame in LOCAL_FRAMES:
-        return value / 1e4
-    return float(value)
+    return value / int_scale(frame) if is_int else float(value)
 
 
 def _fits_int_message(value: float, frame: int) -> bool:
     """NaN is left for the store to refuse; finite values must fit MISSION_ITEM_INT's int32 x/y."""
-    return not math.isfinite(value) or abs(_scaled(value, frame)) <= INT32_MAX
-
-
-def _scaled(value: float, frame: int) -> float:
-    if frame in GLOBAL_FRAMES:
-        return value * 1e7
-    if frame in LOCAL_FRAMES:
-        return value * 1e4
-    return value
+    return not math.isfinite(value) or abs(value * int_scale(frame)) <= INT32_MAX
 
 
 def _to_wire(value: float, frame: int) -> int:
-    if not math.isfinite(value) or abs(_scaled(value, frame)) > INT32_MAX:
+    if not math.isfinite(value) or not _fits_int_message(value, frame):
         return 0   # only unused fields of DO items can hold such values (the store validates positions)
-    return round(_scaled(value, frame))
+    return round(value * int_scale(frame))
 
 
 @dataclass
