@@ -35,6 +35,7 @@ from .identity import IdentityService
 UINT16_UNKNOWN = 65535
 INT16_UNKNOWN = 32767
 UINT8_UNKNOWN = 255
+UINT64_MAX = (1 << 64) - 1
 INT8_UNKNOWN = 127
 LIMIT_SENSOR_ABSENT = 0xFF      # RUDDER_RAW: the rudder has no centre limit switch
 # Tokimec integer scales (seaslug.xml TOKIMEC): counts per rad, rad/s, m/s^2, m/s
@@ -158,7 +159,8 @@ def _counts(value: float, per_unit: int, bits: int = 16) -> int:
     if not math.isfinite(value):
         return 0
     top = (1 << (bits - 1)) - 1
-    return min(max(round(value * per_unit), -top - 1), top)
+    scaled = value * per_unit  # may overflow to inf: compared before rounding
+    return top if scaled >= top else -top - 1 if scaled <= -top - 1 else round(scaled)
 
 
 def _milli(value: float, limit: int = UINT16_UNKNOWN - 1) -> int:
@@ -359,7 +361,7 @@ class TelemetryService:
 
     def _system_time(self, snap: VehicleSnapshot) -> list[Any]:
         # Unix time comes from the GPS (PGN 126992), never the wall clock; 0 = not received yet.
-        return [self.ctx.mav.system_time_encode(max(snap.gps_unix_time_us, 0), round(snap.t * 1000))]
+        return [self.ctx.mav.system_time_encode(min(max(snap.gps_unix_time_us, 0), UINT64_MAX), round(snap.t * 1000))]
 
     def _extended_sys_state(self, snap: VehicleSnapshot) -> list[Any]:
         m = self.ctx.mavlink

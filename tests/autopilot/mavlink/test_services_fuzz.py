@@ -5,7 +5,7 @@ import math
 
 from hypothesis import given, settings, strategies as st
 
-from autopilot.api import Mode
+from autopilot.api import ActiveLeg, Mode, NodeReport, RudderRaw, TokimecGps
 from autopilot.mavlink import MavlinkServices
 from services_fake_core import FakeCore
 from services_harness import Harness, mavlink
@@ -93,16 +93,30 @@ SNAPSHOT_FLOATS = ["lat_deg", "lon_deg", "north_m", "east_m", "hdop", "heading_r
                    "yaw_rate_rps", "course_rad", "ground_speed_mps", "water_speed_mps", "rudder_angle_rad",
                    "rudder_command_rad", "throttle_command", "prop_rpm", "crosstrack_m", "distance_to_waypoint_m",
                    "target_bearing_rad", "lateral_accel_cmd", "speed_setpoint_mps", "wind_speed_mps",
-                   "wind_direction_rad", "water_depth_m", "water_temp_c"]
+                   "wind_direction_rad", "water_depth_m", "water_temp_c", "solar_voltage_v", "solar_current_a",
+                   "air_temp_c", "air_pressure_pa", "air_humidity_pct", "drive_throttle"]
 wild = st.floats(allow_nan=True, allow_infinity=True)
+# The raw-data fields of issue 8: floats anywhere, integers as wide as their CAN fields can carry.
+word = st.integers(0, 65535)
+raw_fields = st.fixed_dictionaries({
+    "gps_unix_time_us": st.integers(-1, 1 << 70),
+    "active_leg": st.none() | st.builds(ActiveLeg, *[wild] * 8),
+    "nodes": st.dictionaries(st.integers(0, 255), st.builds(
+        NodeReport, word, word, st.none() | st.integers(0, 255), st.none() | st.integers(-128, 127),
+        st.none() | wild, wild, st.booleans()), max_size=8),
+    "rudder_raw": st.none() | st.builds(RudderRaw, word, word, word, *[st.booleans()] * 5),
+    "accel_mps2": st.tuples(wild, wild, wild),
+    "tokimec_gps": st.none() | st.builds(TokimecGps, *[wild] * 7, word),
+    "active_faults": st.lists(st.sampled_from(["gcs silent", "prop stalled", "rudder lost", "new trouble"])).map(tuple),
+})
 
 
 @settings(max_examples=60, deadline=None)
 @given(values=st.fixed_dictionaries({name: wild for name in SNAPSHOT_FLOATS}), fix=st.booleans(),
-       satellites=st.integers(-5, 1000), home=st.tuples(wild, wild), aim=st.tuples(wild, wild))
-def test_every_stream_packs_whatever_the_snapshot_holds(values, fix, satellites, home, aim):
+       satellites=st.integers(-5, 1000), home=st.tuples(wild, wild), aim=st.tuples(wild, wild), raw=raw_fields)
+def test_every_stream_packs_whatever_the_snapshot_holds(values, fix, satellites, home, aim, raw):
     core = FakeCore()
-    core.update(**values, position_fix=fix, satellites=satellites, home=home, aim_point_ne=aim, mode=Mode.AUTO)
+    core.update(**values, **raw, position_fix=fix, satellites=satellites, home=home, aim_point_ne=aim, mode=Mode.AUTO)
     services = MavlinkServices(core, telemetry="full")
     packer = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
     snap = core.snapshot()
