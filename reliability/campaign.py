@@ -36,6 +36,7 @@ from reliability.sitl import booted_lockstep, fork, lawnmower
 from sim.faults import Fault
 
 INJECT_AT = 5.0                # s after the scenario starts (the boat is in Auto by then)
+RECOVERY_CHECK_S = 8.0         # still in Auto this long after recovery: longer than STALL_TIME (5 s)
 HEARTBEAT_PERIOD_S = 1.0       # QGC's GCS heartbeat
 COMMAND_RETRY_S = 1.0          # the scripted GCS re-sends an unacknowledged command this often
 RUDDER_CENTRED_RAD = 0.035     # the rudder node's dead band plus a little
@@ -337,6 +338,9 @@ SENSOR_LOSS_S = (1.1, 1.35)
 GPS_BUG = ("autopilot/health/faults.py: a silent GPS counts as 'gps lost' after SENSOR_TIMEOUT (1.25 s), "
            "so GPS_BAD_TIMEOUT never applies to an outage; the firmware (GPS_DISCONNECTION_TIME) and the "
            "thesis fault only after 10 s and dead-reckon through shorter gaps")
+PROP_BUG = ("autopilot/actuators.py: the autopilot never sends the ACS300 CLEAR_FAULTS bit (0x300 command "
+            "0x8000), so after a propeller stall the drive stays latched and every Auto re-enters Fault "
+            "('prop stalled') after STALL_TIME; the thesis recovers by Manual then Auto")
 RC_BUG = ("autopilot/health/faults.py: during RC override the stall checks compare the autopilot's own "
           "(unsent) orders with what the RC makes the actuators do, so a false 'rudder stalled' Fault "
           "follows after STALL_TIME")
@@ -374,8 +378,8 @@ SCENARIOS: tuple[Scenario, ...] = (
              Expectation(FAULT, *DISABLED, ("Fault: rudder stalled", "Rudder calibration started",
                                             "Fault cleared: rudder stalled"), (0.0, 5.1)),
              clear=_unjam_and_recalibrate),
-    _fault_row("prop_stall", "propeller jams (the ACS300 latches a fault)", Fault.PROP_STALL, "prop stalled",
-               (4.9, 5.2)),
+    _fault_row("prop_stall", "propeller jams (the ACS300 latches a fault), then is freed", Fault.PROP_STALL,
+               "prop stalled", (4.9, 5.2), known_bug=PROP_BUG),
     Scenario("emergency_stop", "operator's emergency stop (ARM_DISARM 0, 21196)", _estop,
              Expectation(FAULT, *DISABLED, ("Fault: emergency stop",), (0.0, 0.06))),
     Scenario("gcs_silent_29s", "ground station silent for 29 s", _silence(29.0),
@@ -440,7 +444,7 @@ def run_scenario(scenario: Scenario, seed: int = 1) -> Observation:
         run.request_mode(Mode.MANUAL)
     if run.core.snapshot().mode is not Mode.AUTO and scenario.expect.recovers:
         run.request_mode(Mode.AUTO)
-    run.run_for(2.0)
+    run.run_for(RECOVERY_CHECK_S)
     observation.reports = [(t - inject_t, text) for t, text in list(run.statustexts)[seen:] if t >= inject_t]
     observation.recovered = run.core.snapshot().mode is Mode.AUTO
     return observation
@@ -483,7 +487,8 @@ def markdown() -> str:
         "autopilot core, MAVLink services and a scripted ground station sending 1 Hz heartbeats) from a",
         f"boat following a lawnmower in Auto; the fault starts {INJECT_AT:g} s in. *Detect* is the time from",
         "the fault to the first report named. Fault rows are then cleared and recovered the operator's way",
-        "(Manual, then Auto; a jammed rudder is recalibrated first).",
+        f"(Manual, then Auto; a jammed rudder is recalibrated first); *Back in Auto* means still in Auto",
+        f"{RECOVERY_CHECK_S:g} s later.",
         "",
         "| Scenario | Fault | Mode | Rudder | Propeller | Reports (STATUSTEXT) | Detect (s) | Back in Auto | Status |",
         "|---|---|---|---|---|---|---|---|---|",
