@@ -40,9 +40,8 @@ INT8_UNKNOWN = 127
 LIMIT_SENSOR_ABSENT = 0xFF      # RUDDER_RAW: the rudder has no centre limit switch
 # Tokimec integer scales (seaslug.xml TOKIMEC): counts per rad, rad/s, m/s^2, m/s
 ANGLE_COUNTS, RATE_COUNTS, ACCEL_COUNTS, SPEED_COUNTS, LATLON_COUNTS = 2 ** 13, 2 ** 12, 2 ** 8, 2 ** 6, 2 ** 29
-# NODE_STATUS field prefix -> node id (the primary is this autopilot: its words come from the snapshot)
-NODE_STATUS_NODES = (("hil", NodeId.HIL), ("imu", NodeId.IMU), ("power", NodeId.POWER), ("primary", NodeId.PRIMARY),
-                     ("rc", NodeId.RC), ("rudder", NodeId.RUDDER))
+# NODE_STATUS entries in field order (hil_*, imu_*, ...); the primary is this autopilot itself
+NODE_STATUS_NODES = (NodeId.HIL, NodeId.IMU, NodeId.POWER, NodeId.PRIMARY, NodeId.RC, NodeId.RUDDER)
 # fault trigger -> the firmware primary's error bit for it (firmware_facts 3.2); "prop stalled" has none
 PRIMARY_ERROR_BITS = {
     "gcs silent": PrimaryError.GCS_DISCONNECTED,
@@ -476,7 +475,7 @@ class TelemetryService:
     def _node_status(self, snap: VehicleSnapshot) -> list[Any]:
         """Each node's latest 0x090 words and health; a node silent for NODE_TIMEOUT reads as invalid."""
         fields: list[int] = []
-        for _, node in NODE_STATUS_NODES:
+        for node in NODE_STATUS_NODES:
             if node is NodeId.PRIMARY:
                 fields += [*self._primary_words(snap), INT8_UNKNOWN, UINT8_UNKNOWN, UINT8_UNKNOWN]
                 continue
