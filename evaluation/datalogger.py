@@ -31,6 +31,7 @@ import can
 
 import mavlink_dialect
 from autopilot.api import VehicleSnapshot
+from autopilot.health.faults import PRIMARY_ERROR_BITS
 from canbus.nodes import PrimaryError
 
 log = logging.getLogger("seaslug.datalogger")
@@ -47,15 +48,8 @@ _MODE_VALUES = {"manual": 0, "hold": 1, "auto": 2, "return": 3, "fault": 4}  # S
 # CONTROLLER_DATA.fault_flags: the thesis' primary nodeErrors bits where a trigger has one, SeaSlug
 # health-check bits from bit 16 for the rest (seaslug.xml), OTHER_FAULT_BIT for a trigger not listed.
 FAULT_BITS = {
-    "gcs silent": PrimaryError.GCS_DISCONNECTED,
-    "gps lost": PrimaryError.GPS_DISCONNECTED,
-    "dst800 lost": PrimaryError.DST800_DISCONNECTED,
-    "emergency stop": PrimaryError.ESTOP_OR_ACS300_DISCONNECTED,
-    "prop lost": PrimaryError.ESTOP_OR_ACS300_DISCONNECTED,
-    "imu lost": PrimaryError.IMU_DISCONNECTED,
-    "rudder lost": PrimaryError.RUDDER_DISCONNECTED,
-    "rudder stalled": PrimaryError.RUDDER_ERRORS,
-    "gps bad": 1 << 16,
+    **PRIMARY_ERROR_BITS,
+    "gps bad": 1 << 16,      # the firmware's GPS_DISCONNECTED covers silence and lost fix alike; keep them apart
     "prop stalled": 1 << 17,
 }
 OTHER_FAULT_BIT = 1 << 31

@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from canbus.nodes import NodeId, RudderError
+from canbus.nodes import NodeId, PrimaryError, RudderError
 from autopilot.sensing.sensor_state import SensorState
 
 CORE_SUBSYSTEMS = ("gps", "imu", "dst800", "rudder", "prop")
@@ -30,6 +30,19 @@ _MOTOR_INOPERABLE = int(RudderError.MOTOR_INOPERABLE)
 # Triggers that put the boat in Fault whatever the mode; the others only while navigating.
 _LOST = {name: f"{name} lost" for name in CORE_SUBSYSTEMS}
 ANY_MODE_TRIGGERS = frozenset({"emergency stop", "rudder stalled", "prop stalled"})
+# Trigger -> the firmware primary's error bit for it (firmware_facts §3.2), for NODE_STATUS and the
+# datalogger's fault flags. "prop stalled" has no bit in the firmware's 16-bit error word.
+PRIMARY_ERROR_BITS = {
+    "gcs silent": PrimaryError.GCS_DISCONNECTED,
+    "gps lost": PrimaryError.GPS_DISCONNECTED,
+    "gps bad": PrimaryError.GPS_DISCONNECTED,
+    "dst800 lost": PrimaryError.DST800_DISCONNECTED,
+    "emergency stop": PrimaryError.ESTOP_OR_ACS300_DISCONNECTED,
+    "prop lost": PrimaryError.ESTOP_OR_ACS300_DISCONNECTED,
+    "imu lost": PrimaryError.IMU_DISCONNECTED,
+    "rudder lost": PrimaryError.RUDDER_DISCONNECTED,
+    "rudder stalled": PrimaryError.RUDDER_ERRORS,
+}
 
 
 @dataclass(slots=True)

@@ -26,6 +26,7 @@ import math
 from typing import Any, Callable
 
 from autopilot.api import Mode, NodeReport, VehicleSnapshot
+from autopilot.health.faults import PRIMARY_ERROR_BITS
 from canbus.nodes import NodeId, PrimaryError, PrimaryStatus, RudderStatus
 from mavlink_dialect import modes, units
 
@@ -42,19 +43,6 @@ LIMIT_SENSOR_ABSENT = 0xFF      # RUDDER_RAW: the rudder has no centre limit swi
 ANGLE_COUNTS, RATE_COUNTS, ACCEL_COUNTS, SPEED_COUNTS, LATLON_COUNTS = 2 ** 13, 2 ** 12, 2 ** 8, 2 ** 6, 2 ** 29
 # NODE_STATUS entries in field order (hil_*, imu_*, ...); the primary is this autopilot itself
 NODE_STATUS_NODES = (NodeId.HIL, NodeId.IMU, NodeId.POWER, NodeId.PRIMARY, NodeId.RC, NodeId.RUDDER)
-# fault trigger -> the firmware primary's error bit for it (firmware_facts 3.2); "prop stalled" has none
-PRIMARY_ERROR_BITS = {
-    "gcs silent": PrimaryError.GCS_DISCONNECTED,
-    "gps lost": PrimaryError.GPS_DISCONNECTED,
-    "gps bad": PrimaryError.GPS_DISCONNECTED,
-    "dst800 lost": PrimaryError.DST800_DISCONNECTED,
-    "emergency stop": PrimaryError.ESTOP_OR_ACS300_DISCONNECTED,
-    "prop lost": PrimaryError.ESTOP_OR_ACS300_DISCONNECTED,
-    "imu lost": PrimaryError.IMU_DISCONNECTED,
-    "rudder lost": PrimaryError.RUDDER_DISCONNECTED,
-    "rudder stalled": PrimaryError.RUDDER_ERRORS,
-}
-
 # health key -> SYS_STATUS sensor bits it stands for
 SENSOR_BITS = {
     "imu": ("MAV_SYS_STATUS_SENSOR_3D_GYRO", "MAV_SYS_STATUS_SENSOR_3D_ACCEL", "MAV_SYS_STATUS_SENSOR_3D_MAG"),
