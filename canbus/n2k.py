@@ -231,17 +231,19 @@ def _codec_field(*spec):
     return spec
 
 
-# Where a field's plain value is in `_codec_field`'s tuple, by canboat field type; None: left out (reserved).
-_PLAIN_VALUE_AT = {member: None if member.name in _RESERVED_TYPES else 5 if member.name in _RAW_VALUE_TYPES else 4
-                   for member in FieldTypes}
+# canboat field types as nmea2000's enum members, in tuples: membership is then an identity test in C,
+# where a dict or set would hash each member in Python.
+_RESERVED_FIELD_TYPES = tuple(member for member in FieldTypes if member.name in _RESERVED_TYPES)
+_RAW_VALUE_FIELD_TYPES = tuple(member for member in FieldTypes if member.name in _RAW_VALUE_TYPES)
 
 
 def _plain_fields(*, fields, **_header) -> dict[str, float | int | None]:
     plain: dict[str, float | int | None] = {}
     for f in fields:
-        at = _PLAIN_VALUE_AT[f[7]]
-        if at is not None:
-            plain[f[0]] = f[at]
+        field_type = f[7]
+        if field_type in _RESERVED_FIELD_TYPES:
+            continue
+        plain[f[0]] = f[5] if field_type in _RAW_VALUE_FIELD_TYPES else f[4]
     return plain
 
 

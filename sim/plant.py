@@ -202,20 +202,21 @@ class Plant:
             self.power = self.power_model.step(t, v.water_speed_mps, self.rudder_node.power_state, solar_w)
         new_solution = self.gps.update_solution(tick, t)
 
-        # Each node is looked at only on the ticks where one of its schedules is due.
-        if self.gps.busy[phase] and "gps200" in emulated and Fault.GPS_OUTAGE not in faults:
+        # Each node is looked at only on the ticks where one of its schedules is due. (`faults and`: an
+        # enum key is hashed in Python, and there are usually no faults to look up.)
+        if self.gps.busy[phase] and "gps200" in emulated and not (faults and Fault.GPS_OUTAGE in faults):
             self.gps.emit(tick, t, out, new_solution)
         if self.imu.busy[phase] and "imu" in emulated:
             self.imu.emit(tick, t, out)
-        if self.dst800.busy[phase] and "dst800" in emulated and Fault.DST800_OUTAGE not in faults:
+        if self.dst800.busy[phase] and "dst800" in emulated and not (faults and Fault.DST800_OUTAGE in faults):
             self.dst800.emit(tick, t, out)
-        if self.wso100.busy[phase] and "wso100" in emulated and Fault.WSO100_OUTAGE not in faults:
+        if self.wso100.busy[phase] and "wso100" in emulated and not (faults and Fault.WSO100_OUTAGE in faults):
             self.wso100.emit(tick, t, out)
         if self.rudder_node.busy[phase] and "rudder" in emulated:
             self.rudder_node.emit(tick, t, out)
         if self.acs300.busy[phase] and "acs300" in emulated:
             self.acs300.emit(tick, t, out)
-        if self.power_node.busy[phase] and "power" in emulated and Fault.POWER_OUTAGE not in faults:
+        if self.power_node.busy[phase] and "power" in emulated and not (faults and Fault.POWER_OUTAGE in faults):
             self.power_node.emit(tick, t, out)
         if "rc" in emulated:
             first_rc = len(out)
@@ -224,7 +225,7 @@ class Plant:
                 self._apply_command(msg)
         if self.hil.busy[phase]:
             self.hil.emit(tick, t, out)
-        if Fault.CAN_GARBAGE in faults and self.garbage.busy[phase]:
+        if faults and Fault.CAN_GARBAGE in faults and self.garbage.busy[phase]:
             self.garbage.emit(tick, t, out)
 
     # --- truth -------------------------------------------------------------------------------------
