@@ -87,6 +87,13 @@ def encode_custom(name: str, **signals: float | int | None) -> can.Message:
     return can.Message(arbitration_id=message.frame_id, is_extended_id=False, data=data, dlc=message.length)
 
 
+@cache
+def _frame(frame_id: int):
+    """The DBC message with this id and its "not available" raw values (KeyError for an unknown id)."""
+    message = database().get_message_by_frame_id(frame_id)
+    return message, _sentinels(message.name)
+
+
 def decode_custom(msg: can.Message) -> tuple[str, dict[str, float | int | None]]:
     """Decode a standard-id data frame into (message name, SI signal values); CanDecodeError otherwise."""
     if msg.is_error_frame:
@@ -96,7 +103,7 @@ def decode_custom(msg: can.Message) -> tuple[str, dict[str, float | int | None]]
     if msg.is_extended_id:
         raise CanDecodeError("extended_id", f"0x{msg.arbitration_id:08X} is a 29-bit id")
     try:
-        message = database().get_message_by_frame_id(msg.arbitration_id)
+        message, sentinels = _frame(msg.arbitration_id)
     except KeyError:
         raise CanDecodeError("unknown_id", f"no custom frame 0x{msg.arbitration_id:03X}") from None
     data = bytes(msg.data)
@@ -104,10 +111,10 @@ def decode_custom(msg: can.Message) -> tuple[str, dict[str, float | int | None]]
         raise CanDecodeError(
             "wrong_dlc", f"{message.name} needs {message.length} bytes, got {len(data)}"
         )
-    values = message.decode(data, decode_choices=False, scaling=True)
-    sentinels = _sentinels(message.name)
+    # decode_simple: what decode does for a frame that is not a container (the DBC has none)
+    values = message.decode_simple(data, decode_choices=False, scaling=True)
     if sentinels:
-        raw = message.decode(data, decode_choices=False, scaling=False)
+        raw = message.decode_simple(data, decode_choices=False, scaling=False)
         for signal_name, sentinel in sentinels.items():
             if raw[signal_name] == sentinel:
                 values[signal_name] = None
