@@ -9,11 +9,12 @@ from __future__ import annotations
 from collections import Counter
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
+from functools import cache
 
 import can
 
 from canbus.custom import CanDecodeError, decode_custom
-from canbus.n2k import SUPPORTED_PGNS, N2kReceiver
+from canbus.n2k import SUPPORTED_PGNS, N2kReceiver, pgn_name
 
 
 @dataclass(frozen=True)
@@ -29,6 +30,11 @@ class Decoded:
 
 
 RejectionCallback = Callable[[can.Message, str], None]
+
+
+@cache
+def _n2k_name(pgn: int) -> str:
+    return f"PGN{pgn}"
 
 
 class BusDecoder:
@@ -63,14 +69,14 @@ class BusDecoder:
                 return self._reject(msg, exc.reason)
             return Decoded(name=name, can_id=msg.arbitration_id, pgn=None, source=fields.get("node_id"),
                            fields=fields, timestamp=msg.timestamp)
-        decoded = self._n2k.feed(msg)
+        found = self._n2k.feed_fields(msg)
         if self._n2k.last_rejection is not None:
             self._reject(msg, self._n2k.last_rejection)
-        if decoded is None:
+        if found is None:
             return None
-        return Decoded(name=f"PGN{decoded.pgn}", can_id=msg.arbitration_id, pgn=decoded.pgn,
-                       source=decoded.source, fields=decoded.fields, timestamp=msg.timestamp,
-                       priority=decoded.priority, pgn_name=decoded.name)
+        pgn, source, priority, _destination, fields = found
+        return Decoded(name=_n2k_name(pgn), can_id=msg.arbitration_id, pgn=pgn, source=source, fields=fields,
+                       timestamp=msg.timestamp, priority=priority, pgn_name=pgn_name(pgn))
 
     def _reject(self, msg: can.Message, reason: str) -> None:
         self.rejected[reason] += 1

@@ -266,6 +266,15 @@ class N2kReceiver:
         self.last_rejection: str | None = None
 
     def feed(self, msg: can.Message) -> DecodedPgn | None:
+        found = self.feed_fields(msg)
+        if found is None:
+            return None
+        pgn, source, priority, destination, fields = found
+        return DecodedPgn(pgn=pgn, name=pgn_name(pgn), source=source, priority=priority,
+                          destination=destination, fields=fields)
+
+    def feed_fields(self, msg: can.Message) -> tuple[int, int, int, int, dict[str, float | int | None]] | None:
+        """`feed` for a caller that wraps the result itself: (pgn, source, priority, destination, fields)."""
         self.last_rejection = None
         if not msg.is_extended_id:
             return self._reject("not_extended_id")
@@ -286,8 +295,7 @@ class N2kReceiver:
         fields = self._decode_payload(pgn, payload, source, destination, priority)
         if fields is None:
             return self._reject("undecodable_payload")
-        return DecodedPgn(pgn=pgn, name=pgn_name(pgn), source=source, priority=priority,
-                          destination=destination, fields=fields)
+        return pgn, source, priority, destination, fields
 
     def _reject(self, reason: str) -> None:
         self.last_rejection = reason
