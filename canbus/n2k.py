@@ -154,7 +154,12 @@ class PgnEncoder:
                     continue
                 values[field_id] = value
             elif kind is int:
-                values[field_id] = Raw(value) if field_id in lookups else value
+                if field_id in lookups:
+                    try:
+                        value = Raw(value)
+                    except OverflowError:
+                        return None  # not 64-bit wire bits: the message path gives its result or refusal
+                values[field_id] = value
             else:
                 return None
         try:

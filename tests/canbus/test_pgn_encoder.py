@@ -84,3 +84,16 @@ def test_encoder_is_shared_and_stamps_frames():
 def test_header_is_refused_once_at_construction():
     with pytest.raises(N2kEncodeError, match="source address"):
         PgnEncoder(129025, 254)
+
+
+@pytest.mark.parametrize("code", [-1, 8, 300, 2**64])
+def test_lookup_codes_outside_the_wire_bits_give_the_message_encoders_result(code):
+    fields = dict(directionOrder=code, angleOrder=0.1)
+    try:
+        expected = reference_frames(127245, fields, 1)
+    except ValueError as exc:
+        with pytest.raises(N2kEncodeError) as info:
+            encode_pgn(127245, fields, source=1)
+        assert str(exc) in str(info.value)
+        return
+    assert [(m.arbitration_id, bytes(m.data)) for m in encode_pgn(127245, fields, source=1)] == expected
