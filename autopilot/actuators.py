@@ -4,6 +4,7 @@ Policy: an order is sent when its value changes (the rudder by RUDDER_RESEND_RAD
 centre; the throttle by one count), when `force` is given (mode change, the RC
 node letting go) and otherwise refreshed once per REFRESH_S so a node that restarted learns it again.
 `None` means "not commanding this actuator" and sends nothing (Fault after centring, RC override).
+Leaving Fault sends the ACS300 CLEAR_FAULTS once, before the next throttle order.
 """
 from __future__ import annotations
 
@@ -40,6 +41,12 @@ def throttle_frames(raw: int) -> list[can.Message]:
     ]
 
 
+def drive_clear_faults_frame() -> can.Message:
+    """ACS300 velocity command with CLEAR_FAULTS in STANDBY: unlatches a drive fault (e.g. a stall)."""
+    return encode_custom("ACS300_VEL_CMD", torque_feed_forward=0, velocity_command=0,
+                         command=int(Acs300Command.CLEAR_FAULTS | Acs300Command.STANDBY))
+
+
 def rudder_calibration_frame() -> can.Message:
     """0x081 = 0x05 (calibrate + enable), what every firmware sender writes."""
     return encode_custom("RUDDER_SET_STATE", calibrate=1, reset=0, enable=1)
@@ -58,6 +65,11 @@ class ActuatorOutput:
         self.throttle_counts = UNSENT
         self.rudder_sent_t = -math.inf
         self.throttle_sent_t = -math.inf
+        self.clear_drive_faults = False
+
+    def request_drive_fault_clear(self) -> None:
+        """Send CLEAR_FAULTS before the next throttle order (the operator left Fault through Manual)."""
+        self.clear_drive_faults = True
 
     def forget(self) -> None:
         """Make the next order go out whatever it is (after someone else drove the actuators)."""
@@ -71,6 +83,10 @@ class ActuatorOutput:
                 out.extend(rudder_order_frames(counts * RUDDER_ORDER_RESOLUTION))
                 self.rudder_counts, self.rudder_sent_t = counts, t
         if throttle is not None:
+            if self.clear_drive_faults:
+                out.append(drive_clear_faults_frame())
+                self.clear_drive_faults = False
+                self.throttle_counts = UNSENT
             raw = throttle_raw(throttle)
             if raw != self.throttle_counts or t - self.throttle_sent_t >= REFRESH_S:
                 out.extend(throttle_frames(raw))

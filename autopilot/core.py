@@ -243,8 +243,11 @@ class AutopilotCore:
 
     # ------------------------------------------------------------------ health, faults, RC override
     def _check_health(self, t: float) -> None:
+        # During RC override the actuators follow the RC node, not our (unsent) orders: no lag check then.
+        ours = not self.rc_override
         triggers = self.faults.triggers(t, self.sensors, self._g.limits, self.last_fix_t, self.gcs_last_t,
-                                        self.estop_latched, self.rudder_cmd, self.throttle_cmd)
+                                        self.estop_latched, self.rudder_cmd if ours else None,
+                                        self.throttle_cmd if ours else None)
         if triggers != self.active_triggers:
             for name in sorted(triggers - self.active_triggers):
                 # critical only where it stops the boat; e.g. "gps bad" before the first fix in Manual is not
@@ -488,6 +491,7 @@ class AutopilotCore:
             self.fault_reasons = ()
             self.estop_latched = False
             self.armed = True
+            self.output.request_drive_fault_clear()  # a stalled drive latches its fault (firmware_facts §1.2)
         return result
 
     def start_mission(self, t: float, first_seq: int = 0) -> CommandResult:

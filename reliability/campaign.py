@@ -335,16 +335,6 @@ NOMINAL = (Rudder.STEERING, Propeller.RUNNING)
 # (its last frame may have left that long before the fault): SENSOR_TIMEOUT 1.25 s, GPS_BAD_TIMEOUT
 # 10 s, GCS_TIMEOUT 30 s (1 Hz heartbeats), STALL_TIME 5 s.
 SENSOR_LOSS_S = (1.1, 1.35)
-GPS_BUG = ("autopilot/health/faults.py: a silent GPS counts as 'gps lost' after SENSOR_TIMEOUT (1.25 s), "
-           "so GPS_BAD_TIMEOUT never applies to an outage; the firmware (GPS_DISCONNECTION_TIME) and the "
-           "thesis fault only after 10 s and dead-reckon through shorter gaps")
-PROP_BUG = ("autopilot/actuators.py: the autopilot never sends the ACS300 CLEAR_FAULTS bit (0x300 command "
-            "0x8000), so after a propeller stall the drive stays latched and every Auto re-enters Fault "
-            "('prop stalled') after STALL_TIME; the thesis recovers by Manual then Auto")
-RC_BUG = ("autopilot/health/faults.py: during RC override the stall checks compare the autopilot's own "
-          "(unsent) orders with what the RC makes the actuators do, so a false 'rudder stalled' Fault "
-          "follows after STALL_TIME")
-
 
 def _fault_row(name: str, fault: str, fault_enum: Fault, trigger: str, detect: tuple[float, float],
                wait: float = 8.0, known_bug: str = "") -> Scenario:
@@ -369,17 +359,17 @@ SCENARIOS: tuple[Scenario, ...] = (
              Expectation(Mode.AUTO, *NOMINAL, ("discarded as outliers (zero", "accepted again"), (0.0, 0.6),
                          absent=("Fault",))),
     Scenario("gps_outage_8s", "GPS200 silent for 8 s (< GPS_BAD_TIMEOUT)", _outage(Fault.GPS_OUTAGE, 8.0),
-             Expectation(Mode.AUTO, *NOMINAL, (), None, absent=("Fault",)), known_bug=GPS_BUG),
+             Expectation(Mode.AUTO, *NOMINAL, (), None, absent=("Fault",))),
     Scenario("gps_outage_12s", "GPS200 silent for 12 s (> GPS_BAD_TIMEOUT), then comes back",
              _outage(Fault.GPS_OUTAGE, 12.0),
-             Expectation(FAULT, *DISABLED, ("Fault: gps", "Fault cleared: gps"), (9.7, 10.1)), known_bug=GPS_BUG),
+             Expectation(FAULT, *DISABLED, ("Fault: gps", "Fault cleared: gps"), (9.7, 10.1))),
     Scenario("rudder_stall", "rudder blade jams as the boat turns onto the crossing leg",
              _at_first_turn(Fault.RUDDER_STALL, 8.0),
              Expectation(FAULT, *DISABLED, ("Fault: rudder stalled", "Rudder calibration started",
                                             "Fault cleared: rudder stalled"), (0.0, 5.1)),
              clear=_unjam_and_recalibrate),
     _fault_row("prop_stall", "propeller jams (the ACS300 latches a fault), then is freed", Fault.PROP_STALL,
-               "prop stalled", (4.9, 5.2), known_bug=PROP_BUG),
+               "prop stalled", (4.9, 5.2)),
     Scenario("emergency_stop", "operator's emergency stop (ARM_DISARM 0, 21196)", _estop,
              Expectation(FAULT, *DISABLED, ("Fault: emergency stop",), (0.0, 0.06))),
     Scenario("gcs_silent_29s", "ground station silent for 29 s", _silence(29.0),
@@ -388,7 +378,7 @@ SCENARIOS: tuple[Scenario, ...] = (
              Expectation(FAULT, *DISABLED, ("Fault: gcs silent",), (29.0, 30.1))),
     Scenario("rc_override", "RC transmitter takes over for 10 s, then releases", _rc_override,
              Expectation(Mode.AUTO, *NOMINAL, ("RC override", "RC released"), (0.0, 0.6), absent=("Fault",)),
-             known_bug=RC_BUG),
+             ),
     Scenario("can_flood", "2000 foreign frames/s (a full 250 kbit/s bus) for 20 s", _flood,
              Expectation(Mode.AUTO, *NOMINAL, (), None, absent=("Fault",),
                          refused_frames=20 * FLOOD_FRAMES_PER_STEP * 100)),

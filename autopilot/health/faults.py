@@ -1,10 +1,10 @@
 """Fault triggers, evaluated every step from the sensor state and the core's own records.
 
 Each trigger has a stable name (used in events and `VehicleSnapshot.fault_reasons`):
-  "<subsystem> lost"  a core subsystem (gps, imu, dst800, rudder, prop) that was enabled and active
-                      no longer is (one never seen since boot raises nothing, as in the firmware);
-                      for the GPS only silence counts: a GPS that talks without a fix is "gps bad"
-  "gps bad"           GPS heard but no accepted fix for GPS_BAD_TIMEOUT
+  "<subsystem> lost"  a core subsystem (imu, dst800, rudder, prop) that was enabled and active
+                      no longer is (one never seen since boot raises nothing, as in the firmware)
+  "gps bad"           no accepted fix for GPS_BAD_TIMEOUT, whether the GPS is silent or talks without
+                      a fix (firmware GPS_DISCONNECTION_TIME): shorter gaps are dead-reckoned through
   "emergency stop"    e-stop from the ground station or an RC/rudder node error bit
   "gcs silent"        no ground-station heartbeat for GCS_TIMEOUT
   "rudder stalled"    rudder node reports its motor inoperable, or lags its order for STALL_TIME
@@ -34,7 +34,6 @@ ANY_MODE_TRIGGERS = frozenset({"emergency stop", "rudder stalled", "prop stalled
 # datalogger's fault flags. "prop stalled" has no bit in the firmware's 16-bit error word.
 PRIMARY_ERROR_BITS = {
     "gcs silent": PrimaryError.GCS_DISCONNECTED,
-    "gps lost": PrimaryError.GPS_DISCONNECTED,
     "gps bad": PrimaryError.GPS_DISCONNECTED,
     "dst800 lost": PrimaryError.DST800_DISCONNECTED,
     "emergency stop": PrimaryError.ESTOP_OR_ACS300_DISCONNECTED,
@@ -75,9 +74,8 @@ class FaultMonitor:
         missing = self.core_missing(sensors, t, limits.sensor_timeout)
         if len(self.ever_active) < len(CORE_SUBSYSTEMS):
             self.ever_active.update(name for name in CORE_SUBSYSTEMS if name not in missing)
-        active = [_LOST[name] for name in missing if name in self.ever_active
-                  and (name != "gps" or not sensors.enabled("gps", t, limits.sensor_timeout))]
-        if sensors.enabled("gps", t, limits.sensor_timeout) and t - last_fix_t > limits.gps_bad_timeout:
+        active = [_LOST[name] for name in missing if name in self.ever_active and name != "gps"]
+        if t - last_fix_t > limits.gps_bad_timeout:
             active.append("gps bad")
         if estop or sensors.estop_seen(t, limits.node_timeout):
             active.append("emergency stop")
