@@ -34,10 +34,9 @@ FAULT_HOLD_S = 6.0
 RECOVERY_TIMEOUT_S = 30.0
 STUCK_AFTER_S = 600.0   # in Auto without reaching a waypoint this long: the mission is not progressing
 KEEP_TEXTS = 1000
-# Faults the operator can recover from by Manual then Auto. The propeller stall is left out while the
-# campaign's prop_stall row is a known bug (the drive's latched fault is never cleared).
+# Faults the operator recovers from by Manual then Auto (a jammed rudder would also need a recalibration).
 FAULT_ROTATION = (Fault.IMU_OUTAGE, Fault.DST800_OUTAGE, Fault.RUDDER_NODE_OUTAGE, Fault.ACS300_OUTAGE,
-                  Fault.GPS_JUMP, Fault.CAN_GARBAGE, Fault.WSO100_OUTAGE, Fault.GPS_JUMP_ZERO)
+                  Fault.GPS_JUMP, Fault.CAN_GARBAGE, Fault.PROP_STALL, Fault.WSO100_OUTAGE, Fault.GPS_JUMP_ZERO)
 ROVER_HOME_OFFSET = 1   # MAVLink mission item 0 is home in the rover profile
 
 
