@@ -15,7 +15,9 @@ from typing import Callable, Protocol, Sequence
 import can
 
 from autopilot.api import VehicleCore
+from autopilot.datalogger import Datalogger
 from autopilot.loop_timing import DeadlineSchedule, TimingStats
+from autopilot.recording import ShellRecorder, recorded_bus, recorded_link
 
 log = logging.getLogger("seaslug.autopilot")
 
@@ -144,9 +146,6 @@ async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None) -> Timi
     datalogger = recorder = None
     log_directory = cfg.path("log", "directory")
     if log_directory is not None:
-        from evaluation.datalogger import Datalogger
-        from evaluation.shell_logging import ShellRecorder, recorded_bus, recorded_link
-
         datalogger = Datalogger(log_directory, epoch_s=time.time(), system_id=vehicle["system_id"])
         recorder = ShellRecorder(datalogger, core)
         bus, link_port = recorded_bus(bus, recorder), recorded_link(link, recorder)

@@ -96,8 +96,8 @@ async def _realtime(seconds: float, log_dir: str) -> dict[str, float]:
 
     from autopilot.mavlink import MavlinkServices
     from autopilot.shell import AutopilotShell
-    from evaluation.datalogger import Datalogger
-    from evaluation.shell_logging import ShellRecorder, recorded_bus, recorded_link
+    from autopilot.datalogger import Datalogger
+    from autopilot.recording import ShellRecorder, recorded_bus, recorded_link
     from gcs_bridge.link import MavlinkLink
 
     name, waypoints, start = resolve_mission("trapezoid")

@@ -13,7 +13,7 @@ from typing import Sequence
 
 import mavlink_dialect
 from autopilot.api import CommandResult, MissionChange, MissionItem, Mode, ParamResult, Refusal, VehicleCore
-from evaluation.datalogger import Datalogger
+from autopilot.datalogger import Datalogger
 
 GCS_SYSTEM_ID = 255
 GCS_COMPONENT_ID = 190          # MAV_COMP_ID_MISSIONPLANNER

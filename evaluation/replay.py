@@ -21,7 +21,7 @@ import numpy as np
 import mavlink_dialect
 from autopilot.api import Mode, VehicleCore
 from evaluation.core_driver import JournalPlayer
-from evaluation.datalogger import CAN_EXTENDED_FLAG
+from autopilot.datalogger import CAN_EXTENDED_FLAG
 from evaluation.runner import PERIOD_S
 
 GRID_TOLERANCE_S = 2e-6

@@ -20,7 +20,7 @@ import numpy as np
 
 from autopilot.api import EventKind, MissionItem, Mode
 from evaluation.core_driver import CoreDriver
-from evaluation.datalogger import Datalogger
+from autopilot.datalogger import Datalogger
 from evaluation.lockstep import Lockstep
 from evaluation.track import ENDED_COMPLETE, ENDED_HORIZON, NO_LEG, TrackRecord, make_record
 from sim.config import DEFAULT_START_LAT, DEFAULT_START_LON

@@ -16,7 +16,7 @@ from typing import Sequence
 import can
 
 from autopilot.api import VehicleCore
-from evaluation.datalogger import Datalogger
+from autopilot.datalogger import Datalogger
 
 PARAMS_EVERY_S = 1.0
 

@@ -13,7 +13,7 @@ import can
 import pytest
 
 import mavlink_dialect
-from evaluation.datalogger import LOGGER_COMPONENT_ID, Datalogger
+from autopilot.datalogger import LOGGER_COMPONENT_ID, Datalogger
 
 EPOCH = 1_700_000_000.0
 mavutil = mavlink_dialect.mavutil()
@@ -100,7 +100,7 @@ def test_unwritable_directory_is_reported_and_recording_goes_on(tmp_path):
 FULL_DISK_CHILD = textwrap.dedent("""
     import resource, signal, sys
     import mavlink_dialect
-    from evaluation.datalogger import Datalogger
+    from autopilot.datalogger import Datalogger
     mav = mavlink_dialect.mavlink()
     signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # the kernel then refuses writes with EFBIG
     resource.setrlimit(resource.RLIMIT_FSIZE, (4096, 4096))
@@ -131,7 +131,7 @@ def test_full_storage_is_reported_and_the_written_part_stays_readable(tmp_path):
 KILLED_CHILD = textwrap.dedent("""
     import sys, time
     import mavlink_dialect
-    from evaluation.datalogger import Datalogger
+    from autopilot.datalogger import Datalogger
     mav = mavlink_dialect.mavlink()
     logger = Datalogger(sys.argv[1], epoch_s=1.7e9, fsync=True)
     print(logger.path, flush=True)

@@ -9,9 +9,9 @@ import mavlink_dialect
 from autopilot.mavlink import MavlinkServices
 from autopilot.params import ParameterStore
 from autopilot.shell import AutopilotShell
-from evaluation.datalogger import Datalogger
+from autopilot.datalogger import Datalogger
 from evaluation.runner import EvaluationSpec, make_core, make_plant, resolve_mission
-from evaluation.shell_logging import ShellRecorder, recorded_bus, recorded_link
+from autopilot.recording import ShellRecorder, recorded_bus, recorded_link
 from gcs_bridge.link import MavlinkLink
 
 
