@@ -10,6 +10,11 @@ What the logger writes itself, as MAVLink 2 packets from component `LOGGER_COMPO
   which is what lets `evaluation.replay` feed a run back through the core bit for bit;
 - PARAM_VALUE for every parameter at the first `record_params` call and for each one that changes.
 
+Size: at 100 Hz with every CAN frame and the radio stream set the log grows about 25 kB/s (about
+2.2 GB a day). A file that reaches `max_file_bytes` (256 MiB by default, `[log] max_file_mb`) is closed
+and the next one opened with the next serial; nothing is ever deleted or overwritten, and every file
+restates all parameters, so each one replays on its own.
+
 Crash safety: records are written with `os.write` (no user-space buffer survives a crash) as soon as
 the oldest unwritten one is `FLUSH_INTERVAL_S` old in log time, so a kill -9 loses at most that much.
 Every start opens a new file (exclusive create, never an existing name). A directory that cannot be
@@ -39,6 +44,7 @@ log = logging.getLogger("seaslug.datalogger")
 LOGGER_COMPONENT_ID = 155        # MAV_COMP_ID_LOG
 FLUSH_INTERVAL_S = 1.0           # issue 6: readable after kill -9 up to at most the last second
 MAX_PENDING_BYTES = 8 * 1024 * 1024  # kept in memory while the disk refuses; older data is dropped
+DEFAULT_MAX_FILE_BYTES = 256 * 1024 * 1024
 CAN_EXTENDED_FLAG = 0x8000_0000  # MAVLink CAN_FRAME.id convention for 29-bit ids
 PARAM_TYPE_REAL32 = 9            # MAV_PARAM_TYPE_REAL32: every SeaSlug parameter travels as float
 DIRECTIONS = ("in", "out")
@@ -135,7 +141,8 @@ class Datalogger:
     """
 
     def __init__(self, directory: str | os.PathLike, epoch_s: float, system_id: int = 1,
-                 fsync: bool = True, prefix: str = "seaslug") -> None:
+                 fsync: bool = True, prefix: str = "seaslug",
+                 max_file_bytes: int | None = DEFAULT_MAX_FILE_BYTES) -> None:
         self._mavlink = mavlink_dialect.mavlink()
         self._mav = self._mavlink.MAVLink(None, srcSystem=system_id, srcComponent=LOGGER_COMPONENT_ID)
         self._parser = self._mavlink.MAVLink(None)
@@ -149,13 +156,18 @@ class Datalogger:
         self._last_t = 0.0
         self._params: dict[str, float] = {}
         self._fd: int | None = None
+        self._directory = Path(directory).expanduser()
+        self._epoch_s, self._prefix = epoch_s, prefix
+        self.max_file_bytes = max_file_bytes
+        self._file_bytes = 0
         self.path: Path | None = None
+        self.files: list[Path] = []  # every file written, oldest first
         self.records = 0
         self.bytes_written = 0
         self.dropped_records = 0
         self.rejected_mavlink_bytes = 0
         self.error: str | None = None
-        self._open(Path(directory).expanduser(), epoch_s, prefix)
+        self._open(self._directory, epoch_s, prefix)
 
     # --- file handling -------------------------------------------------------------------------
     def _open(self, directory: Path, epoch_s: float, prefix: str) -> None:
@@ -169,6 +181,8 @@ class Datalogger:
                 except FileExistsError:
                     continue
                 self.path = candidate
+                self.files.append(candidate)
+                self._file_bytes = 0
                 return
             raise OSError(errno.EEXIST, f"10000 logs already named {prefix}-{stamp}-*")
         except OSError as exc:
@@ -199,6 +213,7 @@ class Datalogger:
             self._report(f"datalogger write to {self.path} failed: {exc.strerror or exc}")
             return
         self.bytes_written += written
+        self._file_bytes += written
         self._pending.clear()
         self._pending_bytes = 0
         self._pending_records = 0
@@ -206,6 +221,15 @@ class Datalogger:
         if self.error is not None:
             log.warning("datalogger writing to %s again", self.path)
             self.error = None
+
+    def _rotate(self) -> None:
+        """Close the full file and continue in the next one (named for the log time it starts at)."""
+        self.close()
+        self._open(self._directory, self._epoch_s + self._last_t, self._prefix)
+        known = list(self._params.items())  # restated first, so the new file replays on its own
+        for index, (name, value) in enumerate(known):
+            msg = self._mav.param_value_encode(name.encode("ascii"), value, PARAM_TYPE_REAL32, len(known), index)
+            self._append(self._last_t, msg.pack(self._mav))
 
     def _keep_unwritten(self, rest: bytes) -> None:
         """After a failed write, keep the unwritten tail (bounded) to retry at the next flush.
@@ -249,6 +273,8 @@ class Datalogger:
 
     # --- records -------------------------------------------------------------------------------
     def _append(self, t: float, packet: bytes) -> None:
+        if self.max_file_bytes is not None and self._file_bytes >= self.max_file_bytes:
+            self._rotate()
         t = max(t, self._last_t)  # a tlog's timestamps never go backwards
         self._last_t = t
         self._pending.append(struct.pack(">Q", self._epoch_us + int(round(t * 1e6))) + packet)

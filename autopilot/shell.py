@@ -146,7 +146,8 @@ async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None) -> Timi
     datalogger = recorder = None
     log_directory = cfg.path("log", "directory")
     if log_directory is not None:
-        datalogger = Datalogger(log_directory, epoch_s=time.time(), system_id=vehicle["system_id"])
+        datalogger = Datalogger(log_directory, epoch_s=time.time(), system_id=vehicle["system_id"],
+                                max_file_bytes=int(cfg.section("log")["max_file_mb"] * 1024 * 1024))
         recorder = ShellRecorder(datalogger, core)
         bus, link_port = recorded_bus(bus, recorder), recorded_link(link, recorder)
         log.info("datalogger: %s", datalogger.status().path or datalogger.status().error)

@@ -221,3 +221,21 @@ def test_controller_data_carries_the_active_leg_and_gps_new_data(tmp_path):
     assert (last.last_wp_north, last.last_wp_east) == (np.float32(leg.from_north_m), np.float32(leg.from_east_m))
     assert {r.new_gps_fix for r in records} == {s.gps_new_data for s in snapshots} and any(r.new_gps_fix for r in records)
     assert last.throttle == pytest.approx(snapshots[-1].throttle_command, abs=1e-3)
+
+
+def test_a_full_file_is_closed_and_the_next_one_restates_the_parameters(tmp_path):
+    params = {"L2_TSTAR": 12.0, "YAW_RATE_K": 0.4}
+    with Datalogger(tmp_path, epoch_s=EPOCH, fsync=False, max_file_bytes=20_000) as logger:
+        for k in range(1000):  # 10 s of ticks, about 100 kB
+            t = k * 0.01
+            logger.record_params(t, params)
+            logger.record_tick(t, controller_data(t, rudder=k * 1e-4))
+        files = list(logger.files)
+    assert len(files) >= 4 and sorted(tmp_path.glob("*.tlog")) == sorted(files)
+    ticks = []
+    for path in files:
+        messages = read_log(path)
+        assert [m.get_type() for m in messages[:2]] == ["PARAM_VALUE", "PARAM_VALUE"]  # each file stands alone
+        assert path.stat().st_size < 20_000 + 200 * 1024  # closed at the first flush past the limit
+        ticks += [m.commanded_rudder_angle for m in messages if m.get_type() == "CONTROLLER_DATA"]
+    assert ticks == pytest.approx([k * 1e-4 for k in range(1000)])  # nothing lost or repeated
