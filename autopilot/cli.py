@@ -54,4 +54,10 @@ def run(args: argparse.Namespace) -> int:
     except CanBusUnavailable as exc:
         logging.getLogger("seaslug.autopilot").error("%s", exc)
         return 1
+    except OSError as exc:  # a MAVLink endpoint that cannot be opened: serial device absent, UDP port taken
+        logging.getLogger("seaslug.autopilot").error("cannot open a MAVLink endpoint: %s", exc)
+        return 1
+    except ValueError as exc:  # a malformed endpoint URL or signing key in the configuration
+        logging.getLogger("seaslug.autopilot").error("configuration: %s", exc)
+        return 2
     return 0

@@ -165,10 +165,10 @@ async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None) -> Timi
             recorder.after_step(t)
 
     shell = AutopilotShell(core, services, bus, link_port, after_step=after_step)
-    await link.open()
-    log.info("autopilot running: CAN %s, MAVLink %s", cfg.section("can")["interface"],
-             ", ".join(mavlink_cfg["endpoints"]))
     try:
+        await link.open()
+        log.info("autopilot running: CAN %s, MAVLink %s", cfg.section("can")["interface"],
+                 ", ".join(mavlink_cfg["endpoints"]))
         return await shell.run(stop)
     finally:
         await link.close()

@@ -207,8 +207,9 @@ class SerialEndpoint(Endpoint):
     The writer never blocks: frames go to the transport while it accepts them; once its buffer is
     above `write_buffer_high` bytes (the radio or pty stopped draining) frames wait in a queue of
     `queue_frames`, and when that is full the oldest is dropped and counted (fresh telemetry beats
-    stale telemetry). If the device goes away it is reopened every `reopen_interval_s` until it is
-    back; meanwhile frames are dropped and counted.
+    stale telemetry). If the device goes away, or is not there at start (a radio plugged in after the
+    boat boots), it is opened every `reopen_interval_s` until it is there; meanwhile frames are
+    dropped and counted, and the rest of the autopilot runs on.
     """
 
     scheme = "serial"
@@ -231,6 +232,14 @@ class SerialEndpoint(Endpoint):
             loop, lambda: _SerialProtocol(self), self.device, baudrate=self.baud)
         self._transport.set_write_buffer_limits(high=self.write_buffer_high)
         self._paused = False
+
+    async def open(self, deliver: Deliver) -> None:
+        self._deliver = deliver
+        try:
+            await self._open()
+        except OSError as exc:
+            log.warning("serial %s not available (%s); trying every %.1f s", self.device, exc, self.reopen_interval_s)
+            self._reopening = asyncio.get_running_loop().create_task(self._reopen())
 
     def _lost(self, exc) -> None:
         self._transport = None

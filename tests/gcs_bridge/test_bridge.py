@@ -9,7 +9,7 @@ import pytest
 
 from gcs_bridge.cli import Bridge
 
-from conftest import MAV, gcs_heartbeat, recv_type
+from link_helpers import MAV, gcs_heartbeat, recv_type
 
 VEHICLE = MAV.MAVLink(None, srcSystem=1, srcComponent=1)
 RADIO = MAV.MAVLink(None, srcSystem=51, srcComponent=68)

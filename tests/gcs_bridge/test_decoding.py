@@ -5,7 +5,7 @@ from hypothesis import strategies as st
 from gcs_bridge.decoding import LinkStats, PeerDecoder
 from gcs_bridge.routing import Peer
 
-from conftest import MAV
+from link_helpers import MAV
 
 PEER_A = Peer("udpin:127.0.0.1:14550", ("127.0.0.1", 40001))
 PEER_B = Peer("udpin:127.0.0.1:14550", ("127.0.0.1", 40002))

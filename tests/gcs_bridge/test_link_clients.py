@@ -7,7 +7,7 @@ from mavsdk.asyncio import ComponentType, Configuration, Mavsdk
 from gcs_bridge.link import MavlinkLink
 from seaslug.config import load_config
 
-from conftest import MAV
+from link_helpers import MAV
 
 KEY_HEX = "00" * 31 + "01"
 

@@ -5,7 +5,7 @@ from pathlib import Path
 
 from gcs_bridge.link import MavlinkLink
 
-from conftest import MAV
+from link_helpers import MAV
 
 MAVPROXY = Path(sys.executable).with_name("mavproxy.py")
 

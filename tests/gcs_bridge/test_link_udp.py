@@ -6,7 +6,7 @@ import pytest
 
 from gcs_bridge.link import MavlinkLink
 
-from conftest import MAV, gcs_heartbeat, recv_type, until
+from link_helpers import MAV, gcs_heartbeat, recv_type, until
 
 
 async def next_of_type(link, msg_type, timeout=3.0):
@@ -113,10 +113,12 @@ def test_duplicate_endpoint_urls_are_refused():
         MavlinkLink(["udpin:127.0.0.1:14550", "udpin:127.0.0.1:14550"])
 
 
-async def test_failed_open_closes_what_was_opened(tmp_path):
-    link = MavlinkLink(["udpin:127.0.0.1:0", f"serial:{tmp_path}/no-such-radio:57600"])
-    with pytest.raises(OSError):
-        await link.open()
+async def test_failed_open_closes_what_was_opened():
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as taken:
+        taken.bind(("127.0.0.1", 0))
+        link = MavlinkLink(["udpin:127.0.0.1:0", f"udpin:127.0.0.1:{taken.getsockname()[1]}"])
+        with pytest.raises(OSError):
+            await link.open()
     assert not link.endpoints[0].is_open
 
 

@@ -5,7 +5,7 @@ import pytest
 
 from gcs_bridge.lossy_proxy import DOWN, DROP, FORWARD, HOLD, UP, BandwidthModel, LossModel, LossyUdpProxy
 
-from conftest import recv_type, until
+from link_helpers import recv_type, until
 
 
 def expected_forwarded(seed, drop_rate, direction, count):

@@ -1,7 +1,7 @@
 """RoutingTable and GcsRegistry stepped with explicit time."""
 from gcs_bridge.routing import GcsRegistry, Peer, RoutingTable
 
-from conftest import MAV
+from link_helpers import MAV
 
 A = Peer("udpin:127.0.0.1:14550", ("127.0.0.1", 40001))
 B = Peer("udpin:127.0.0.1:14550", ("127.0.0.1", 40002))

@@ -7,7 +7,7 @@ import pytest
 from gcs_bridge.endpoints import SerialEndpoint
 from gcs_bridge.link import MavlinkLink
 
-from conftest import MAV, until
+from link_helpers import MAV, until
 
 RADIO = MAV.MAVLink(None, srcSystem=51, srcComponent=68)  # SiK radios speak as '3'/'D'
 GCS = MAV.MAVLink(None, srcSystem=255, srcComponent=190)
@@ -124,3 +124,21 @@ async def test_unplugged_radio_is_reopened_when_it_comes_back(tmp_path):
         assert (await next_message(link)).get_type() == "HEARTBEAT"
     os.close(second_master)
     os.close(second_slave)
+
+
+async def test_radio_plugged_in_after_start_is_opened_when_it_appears(tmp_path):
+    radio = tmp_path / "radio"  # not there yet: the boat booted before the radio was plugged in
+    url = f"serial:{radio}:57600"
+    link = MavlinkLink([SerialEndpoint(url, str(radio), 57600, reopen_interval_s=0.05)])
+    async with link:
+        endpoint = link.endpoints[0]
+        assert not endpoint.is_open
+        link.send(MAV.MAVLink_dst800_message(0.0, 0.0, 1.0))
+        assert endpoint.stats.dropped_out == 1
+        master, slave = os.openpty()
+        radio.symlink_to(os.ttyname(slave))
+        await until(lambda: endpoint.is_open)
+        os.write(master, MAV.MAVLink_heartbeat_message(6, 8, 0, 0, 4, 3).pack(GCS))
+        assert (await next_message(link)).get_type() == "HEARTBEAT"
+    os.close(master)
+    os.close(slave)

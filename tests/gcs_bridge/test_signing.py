@@ -5,7 +5,7 @@ import pytest
 
 from gcs_bridge.link import MavlinkLink, signing_key_from_hex
 
-from conftest import MAV, gcs_heartbeat, recv_type
+from link_helpers import MAV, gcs_heartbeat, recv_type
 
 KEY = bytes(range(32))
 WRONG_KEY = bytes(range(1, 33))
