@@ -7,6 +7,7 @@ $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(VENV)/bin/pip install -q --upgrade pip
 	$(VENV)/bin/pip install -q -e ".[test,sweep]"
+	$(VENV)/bin/pip install -q --no-deps "MAVProxy>=1.8"   # headless use needs none of its GUI deps
 	touch $(STAMP)
 
 .PHONY: install sitl test
