@@ -25,20 +25,24 @@ def _die_with_parent() -> None:
     ctypes.CDLL("libc.so.6", use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
 
 
-def _own_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="seaslug sitl", add_help=False)
+def _add_own_arguments(parser: argparse.ArgumentParser) -> None:
+    """The launcher's own options; everything else on the command line is the plant's."""
     parser.add_argument("--config", help="TOML configuration file for the autopilot (see seaslug/default_config.toml)")
     parser.add_argument("--autopilot-log-level", default="INFO", choices=["DEBUG", "INFO", "WARNING", "ERROR"])
     parser.add_argument("--uncalibrated-rudder", action="store_true",
                         help="start the plant's rudder uncalibrated, as on the boat: it moves only after a "
                              "calibration (joystick button 9, or PREFLIGHT_CALIBRATION param7=1). "
                              "By default SITL starts with the rudder calibrated, ready to drive")
+
+
+def _own_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="seaslug sitl", add_help=False)
+    _add_own_arguments(parser)
     return parser
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
-    for action in _own_parser()._actions:
-        parser._add_action(action)
+    _add_own_arguments(parser)
     from sim.cli import add_plant_arguments
 
     add_plant_arguments(parser.add_argument_group("plant (passed on to `seaslug sim`)"))
