@@ -11,17 +11,11 @@ from mavsdk.asyncio.plugins.mission import MissionAsync, MissionItem, MissionPla
 from mavsdk.asyncio.plugins.mission_raw import MissionItem as RawItem, MissionRawAsync
 from mavsdk.asyncio.plugins.param import ParamAsync
 from mavsdk.asyncio.plugins.telemetry import FlightMode, TelemetryAsync
+from mavsdk_streams import first
 from sitl_process import SitlProcess, free_port
 
 START_LAT, START_LON = 36.9639, -122.0023  # near the plant's default start (thesis SITL origin)
 
-
-async def _first(stream, accept=lambda value: True, timeout: float = 20.0):
-    async def take():
-        async for value in stream:
-            if accept(value):
-                return value
-    return await asyncio.wait_for(take(), timeout)
 
 
 def _raw_waypoint(seq: int, lat: float, lon: float) -> RawItem:
@@ -46,10 +40,10 @@ async def test_mavsdk_reads_position_and_heading_and_round_trips_missions(sitl):
         system = await mavsdk.first_autopilot(timeout_s=30.0)
         assert system is not None, sitl.log()
         telemetry = TelemetryAsync(system)
-        position = await _first(telemetry.subscribe_position(), lambda p: not math.isnan(p.latitude_deg))
+        position = await first(telemetry.subscribe_position(), lambda p: not math.isnan(p.latitude_deg))
         assert position.latitude_deg == pytest.approx(START_LAT, abs=1e-3)
         assert position.longitude_deg == pytest.approx(START_LON, abs=1e-3)
-        heading = await _first(telemetry.subscribe_heading(), lambda h: not math.isnan(h.heading_deg))
+        heading = await first(telemetry.subscribe_heading(), lambda h: not math.isnan(h.heading_deg))
         assert heading.heading_deg == pytest.approx(0.0, abs=3.0)  # the plant starts facing north
 
         raw = MissionRawAsync(system)
@@ -82,15 +76,15 @@ async def test_mavsdk_sets_parameters_arms_changes_mode_and_returns(sitl):
         assert await asyncio.wait_for(params.get_param_float("L2_TSTAR"), 10.0) == 14.0
 
         telemetry, action = TelemetryAsync(system), ActionAsync(system)
-        await _first(telemetry.subscribe_position(), lambda p: not math.isnan(p.latitude_deg))
+        await first(telemetry.subscribe_position(), lambda p: not math.isnan(p.latitude_deg))
         await asyncio.wait_for(action.arm(), 10.0)
-        assert await _first(telemetry.subscribe_armed(), bool)
+        assert await first(telemetry.subscribe_armed(), bool)
         await asyncio.wait_for(action.hold(), 10.0)
-        assert await _first(telemetry.subscribe_flight_mode(), lambda m: m == FlightMode.HOLD) == FlightMode.HOLD
+        assert await first(telemetry.subscribe_flight_mode(), lambda m: m == FlightMode.HOLD) == FlightMode.HOLD
         await asyncio.wait_for(action.set_home(False, START_LAT + 1e-3, START_LON, 0.0), 10.0)  # 110 m north
         await asyncio.wait_for(action.return_to_launch(), 10.0)
-        assert await _first(telemetry.subscribe_flight_mode(),
+        assert await first(telemetry.subscribe_flight_mode(),
                             lambda m: m == FlightMode.RETURN_TO_LAUNCH) == FlightMode.RETURN_TO_LAUNCH
-        start = await _first(telemetry.subscribe_position(), lambda p: True)
+        start = await first(telemetry.subscribe_position(), lambda p: True)
         # it steers for the new home: its latitude grows
-        await _first(telemetry.subscribe_position(), lambda p: p.latitude_deg > start.latitude_deg + 2e-5, 40.0)
+        await first(telemetry.subscribe_position(), lambda p: p.latitude_deg > start.latitude_deg + 2e-5, 40.0)

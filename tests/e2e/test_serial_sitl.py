@@ -10,16 +10,10 @@ from mavsdk.asyncio.plugins.action import ActionAsync
 from mavsdk.asyncio.plugins.mission_raw import MissionItem, MissionRawAsync
 from mavsdk.asyncio.plugins.param import ParamAsync
 from mavsdk.asyncio.plugins.telemetry import TelemetryAsync
+from mavsdk_streams import first
 from pty_bridge import PtyBridge
 from sitl_process import SitlProcess
 
-
-async def _first(stream, accept, timeout: float = 20.0):
-    async def take():
-        async for value in stream:
-            if accept(value):
-                return value
-    return await asyncio.wait_for(take(), timeout)
 
 
 async def test_mavsdk_over_a_serial_radio_link(tmp_path):
@@ -32,7 +26,7 @@ async def test_mavsdk_over_a_serial_radio_link(tmp_path):
                 await mavsdk.add_any_connection(f"serial://{ground_port}:57600")
                 system = await mavsdk.first_autopilot(timeout_s=30.0)
                 assert system is not None, sitl.log()
-                position = await _first(TelemetryAsync(system).subscribe_position(),
+                position = await first(TelemetryAsync(system).subscribe_position(),
                                         lambda p: not math.isnan(p.latitude_deg))
                 assert position.latitude_deg == pytest.approx(36.9639, abs=1e-3)
 
@@ -48,4 +42,4 @@ async def test_mavsdk_over_a_serial_radio_link(tmp_path):
                 await asyncio.wait_for(params.set_param_float("WP_SWITCH_DIST", 12.0), 10.0)
                 assert await asyncio.wait_for(params.get_param_float("WP_SWITCH_DIST"), 10.0) == 12.0
                 await asyncio.wait_for(ActionAsync(system).arm(), 10.0)
-                assert await _first(TelemetryAsync(system).subscribe_armed(), bool)
+                assert await first(TelemetryAsync(system).subscribe_armed(), bool)
