@@ -67,16 +67,21 @@ class HoldMode(ModeBehaviour):
         return NEUTRAL
 
 
+def _enter_navigating(vehicle: Vehicle, t: float, begin) -> CommandResult:
+    """Auto and Return: the core subsystems must be ready and the route must start, else not yet."""
+    reason = vehicle.auto_readiness(t) or begin(t)
+    if reason:
+        return CommandResult.refused(Refusal.TEMPORARILY_REJECTED, reason)
+    return CommandResult.ok()
+
+
 class AutoMode(ModeBehaviour):
     mode = Mode.AUTO
     requires_position = True
     is_autopilot_mode = True
 
     def enter(self, vehicle: Vehicle, t: float) -> CommandResult:
-        reason = vehicle.auto_readiness(t) or vehicle.begin_mission(t)
-        if reason:
-            return CommandResult.refused(Refusal.TEMPORARILY_REJECTED, reason)
-        return CommandResult.ok()
+        return _enter_navigating(vehicle, t, vehicle.begin_mission)
 
     def update(self, vehicle: Vehicle, t: float) -> Demand:
         return vehicle.follow_mission(t)
@@ -88,10 +93,7 @@ class ReturnMode(ModeBehaviour):
     is_autopilot_mode = True
 
     def enter(self, vehicle: Vehicle, t: float) -> CommandResult:
-        reason = vehicle.auto_readiness(t) or vehicle.begin_return(t)
-        if reason:
-            return CommandResult.refused(Refusal.TEMPORARILY_REJECTED, reason)
-        return CommandResult.ok()
+        return _enter_navigating(vehicle, t, vehicle.begin_return)
 
     def update(self, vehicle: Vehicle, t: float) -> Demand:
         return vehicle.follow_return(t)
