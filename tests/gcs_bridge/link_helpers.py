@@ -37,3 +37,11 @@ async def until(predicate, timeout=5.0):
         if loop.time() > deadline:
             raise AssertionError("condition not reached in time")
         await asyncio.sleep(0.01)
+
+
+async def beat_as_boat(link, custom_mode: int) -> None:
+    """HEARTBEAT of an ArduPilot-identity boat every 0.2 s on `link`, until cancelled."""
+    while True:
+        link.send(MAV.MAVLink_heartbeat_message(MAV.MAV_TYPE_SURFACE_BOAT, MAV.MAV_AUTOPILOT_ARDUPILOTMEGA,
+                                                MAV.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, custom_mode, 4, 3))
+        await asyncio.sleep(0.2)

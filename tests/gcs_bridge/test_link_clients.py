@@ -7,7 +7,7 @@ from mavsdk.asyncio import ComponentType, Configuration, Mavsdk
 from gcs_bridge.link import MavlinkLink
 from seaslug.config import load_config
 
-from link_helpers import MAV
+from link_helpers import MAV, beat_as_boat
 
 KEY_HEX = "00" * 31 + "01"
 
@@ -31,13 +31,7 @@ def test_link_from_config():
 async def test_mavsdk_discovers_the_link_and_is_latched_as_gcs():
     port = free_udp_port()
     async with MavlinkLink([f"udpout:127.0.0.1:{port}"]) as link:
-        async def heartbeats():
-            while True:
-                link.send(MAV.MAVLink_heartbeat_message(MAV.MAV_TYPE_SURFACE_BOAT, MAV.MAV_AUTOPILOT_ARDUPILOTMEGA,
-                                                        MAV.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, 4, 4, 3))
-                await asyncio.sleep(0.2)
-
-        beating = asyncio.ensure_future(heartbeats())
+        beating = asyncio.ensure_future(beat_as_boat(link, custom_mode=4))
         config = Configuration.create_with_component_type(ComponentType.GROUND_STATION)
         try:
             async with Mavsdk(config) as mavsdk:

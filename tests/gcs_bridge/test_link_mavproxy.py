@@ -5,7 +5,7 @@ from pathlib import Path
 
 from gcs_bridge.link import MavlinkLink
 
-from link_helpers import MAV
+from link_helpers import MAV, beat_as_boat
 
 MAVPROXY = Path(sys.executable).with_name("mavproxy.py")
 
@@ -14,13 +14,7 @@ async def test_mavproxy_detects_the_vehicle_and_is_latched_as_gcs(tmp_path):
     async with MavlinkLink(["udpin:127.0.0.1:0"]) as link:
         port = link.endpoints[0].local_address[1]
 
-        async def heartbeats():
-            while True:
-                link.send(MAV.MAVLink_heartbeat_message(MAV.MAV_TYPE_SURFACE_BOAT, MAV.MAV_AUTOPILOT_ARDUPILOTMEGA,
-                                                        MAV.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, 0, 4, 3))
-                await asyncio.sleep(0.2)
-
-        beating = asyncio.ensure_future(heartbeats())
+        beating = asyncio.ensure_future(beat_as_boat(link, custom_mode=0))
         proxy = await asyncio.create_subprocess_exec(
             sys.executable, str(MAVPROXY), f"--master=udpout:127.0.0.1:{port}", "--daemon",
             f"--state-basedir={tmp_path}", "--default-modules=", stdout=asyncio.subprocess.PIPE,
