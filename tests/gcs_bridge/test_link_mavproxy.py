@@ -5,7 +5,7 @@ from pathlib import Path
 
 from gcs_bridge.link import MavlinkLink
 
-from link_helpers import MAV, beat_as_boat
+from link_helpers import beat_as_boat
 
 MAVPROXY = Path(sys.executable).with_name("mavproxy.py")
 
