@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field
 from functools import cache
+from typing import NamedTuple
 
 import can
 
@@ -17,13 +17,15 @@ from canbus.custom import CanDecodeError, decode_custom
 from canbus.n2k import SUPPORTED_PGNS, N2kReceiver, pgn_name
 
 
-@dataclass(frozen=True)
-class Decoded:
+class Decoded(NamedTuple):
+    """One decoded frame or PGN, immutable (a named tuple: built about 200 times per simulated second,
+    where a frozen dataclass costs a guarded attribute write per field)."""
+
     name: str
     can_id: int
     pgn: int | None  # None for custom frames
     source: int | None  # N2K source address; for custom frames the node id where the frame carries one
-    fields: dict[str, float | int | None] = field(default_factory=dict)
+    fields: dict[str, float | int | None]
     timestamp: float = 0.0  # msg.timestamp of the (last) frame
     priority: int | None = None
     pgn_name: str | None = None
@@ -67,16 +69,14 @@ class BusDecoder:
                 name, fields = decode_custom(msg)
             except CanDecodeError as exc:
                 return self._reject(msg, exc.reason)
-            return Decoded(name=name, can_id=msg.arbitration_id, pgn=None, source=fields.get("node_id"),
-                           fields=fields, timestamp=msg.timestamp)
+            return Decoded(name, msg.arbitration_id, None, fields.get("node_id"), fields, msg.timestamp)
         found = self._n2k.feed_fields(msg)
         if self._n2k.last_rejection is not None:
             self._reject(msg, self._n2k.last_rejection)
         if found is None:
             return None
         pgn, source, priority, _destination, fields = found
-        return Decoded(name=_n2k_name(pgn), can_id=msg.arbitration_id, pgn=pgn, source=source, fields=fields,
-                       timestamp=msg.timestamp, priority=priority, pgn_name=pgn_name(pgn))
+        return Decoded(_n2k_name(pgn), msg.arbitration_id, pgn, source, fields, msg.timestamp, priority, pgn_name(pgn))
 
     def _reject(self, msg: can.Message, reason: str) -> None:
         self.rejected[reason] += 1

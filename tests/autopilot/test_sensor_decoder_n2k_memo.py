@@ -36,3 +36,21 @@ def test_refused_single_frame_pgn_is_counted_each_time():
     short = can.Message(arbitration_id=rudder_angle(0.1).arbitration_id, is_extended_id=True, data=b"\x00\x01")
     assert decoder.decode(short) is None and decoder.decode(short) is None
     assert decoder.rejected["wrong_dlc"] == 2
+
+
+def test_frames_of_several_nodes_sharing_an_id_each_reuse_their_decode():
+    from canbus.custom import encode_custom
+
+    def status(node: int, voltage: float) -> can.Message:
+        return encode_custom("NODE_STATUS", node_id=node, cpu_load=20, temperature=30, voltage=voltage,
+                             status=1, errors=0)
+
+    decoder, reference = SensorDecoder(), BusDecoder()
+    first = {node: decoder.decode(status(node, 12.0)) for node in (2, 3, 4)}
+    for node in (2, 3, 4, 2, 3, 4):            # the nodes' 0x090 frames take turns on the bus
+        again = decoder.decode(status(node, 12.0))
+        assert again is first[node] and again.fields == reference.decode(status(node, 12.0)).fields
+    for step in range(20):                    # a changing reading keeps decoding right past the memo's size
+        voltage = 11.0 + step / 10
+        assert decoder.decode(status(2, voltage)).fields == reference.decode(status(2, voltage)).fields
+    assert not decoder.rejected
