@@ -19,7 +19,7 @@ from autopilot.api import (
 from autopilot.estimation.extrapolation import PositionExtrapolator
 from autopilot.estimation.gps_filter import FixVerdict, GpsFixFilter
 from autopilot.estimation.imu_filter import LowPass, euler_rates, low_pass_alpha
-from autopilot.estimation.lever_arm import antenna_offset_ne, induced_velocity_ne
+from autopilot.estimation.lever_arm import LeverArm
 from autopilot.estimation.local_frame import LocalFrame
 from autopilot.guidance.l2plus import aim_point, lateral_acceleration
 from autopilot.guidance.rudder import rudder_command
@@ -51,7 +51,7 @@ class _Gains:
         g = params.get
         self.wheelbase = g("WHEELBASE")
         self.lever_arm = g("LEVER_ARM_EN") >= 0.5
-        self.gps_x, self.gps_y = g("GPS_OFFSET_X"), g("GPS_OFFSET_Y")
+        self.antenna = LeverArm(g("GPS_OFFSET_X"), g("GPS_OFFSET_Y"))
         self.imu_cutoff = g("IMU_LPF_HZ")
         self.t_star, self.m_star = g("L2_TSTAR"), g("L2_MSTAR")
         self.tan_intercept = math.tan(math.radians(g("L2_INTERCEPT")))
@@ -189,7 +189,7 @@ class AutopilotCore:
             vn = ve = 0.0
         heading = s.yaw if s.yaw == s.yaw else 0.0
         if g.lever_arm:
-            dvn, dve = induced_velocity_ne(heading, self.yaw_rate, g.gps_x, g.gps_y)
+            dvn, dve = g.antenna.induced_velocity_ne(heading, self.yaw_rate)
             vn, ve = vn - dvn, ve - dve
         self.v_north, self.v_east = vn, ve
         self.ground_speed = math.hypot(vn, ve)
@@ -199,7 +199,7 @@ class AutopilotCore:
         self.extrapolator.advance(dt, vn, ve)
         north, east = self.extrapolator.north, self.extrapolator.east
         if g.lever_arm:
-            dn, de = antenna_offset_ne(heading, g.gps_x, g.gps_y)
+            dn, de = g.antenna.offset_ne(heading)
             north, east = north - dn, east - de
         self.north, self.east = north, east
         self.position_fix = (self.gps_filter.ready and s.gnss_mode in (GNSS_MODE_2D, GNSS_MODE_3D)
@@ -237,7 +237,7 @@ class AutopilotCore:
         north, east = self.extrapolator.north, self.extrapolator.east
         if self._g.lever_arm:
             heading = self.sensors.yaw if self.sensors.yaw == self.sensors.yaw else 0.0
-            dn, de = antenna_offset_ne(heading, self._g.gps_x, self._g.gps_y)
+            dn, de = self._g.antenna.offset_ne(heading)
             north, east = north - dn, east - de
         self.north, self.east = north, east
 

@@ -27,3 +27,33 @@ def correct_lever_arm(
     dn, de = antenna_offset_ne(heading, x_fwd, y_stbd)
     dvn, dve = induced_velocity_ne(heading, yaw_rate, x_fwd, y_stbd)
     return north - dn, east - de, v_north - dvn, v_east - dve
+
+
+class LeverArm:
+    """`antenna_offset_ne` and `induced_velocity_ne` for one antenna offset, with the same arithmetic.
+
+    The heading changes only when an IMU frame arrives (25 Hz) while the loop asks at 100 Hz, so its
+    cosine and sine are kept until it changes (a zero heading is always worked out again: 0.0 == -0.0,
+    yet their sines differ in sign).
+    """
+
+    __slots__ = ("x_fwd", "y_stbd", "_heading", "_cos", "_sin")
+
+    def __init__(self, x_fwd: float, y_stbd: float) -> None:
+        self.x_fwd, self.y_stbd = x_fwd, y_stbd
+        self._heading = math.nan
+        self._cos = self._sin = math.nan
+
+    def _rotation(self, heading: float) -> tuple[float, float]:
+        if heading != self._heading or heading == 0.0:
+            self._heading, self._cos, self._sin = heading, math.cos(heading), math.sin(heading)
+        return self._cos, self._sin
+
+    def offset_ne(self, heading: float) -> tuple[float, float]:
+        c, s = self._rotation(heading)
+        return self.x_fwd * c - self.y_stbd * s, self.x_fwd * s + self.y_stbd * c
+
+    def induced_velocity_ne(self, heading: float, yaw_rate: float) -> tuple[float, float]:
+        c, s = self._rotation(heading)
+        x, y = -yaw_rate * self.y_stbd, yaw_rate * self.x_fwd
+        return x * c - y * s, x * s + y * c
