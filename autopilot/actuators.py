@@ -66,6 +66,7 @@ class ActuatorOutput:
         self.rudder_sent_t = -math.inf
         self.throttle_sent_t = -math.inf
         self.clear_drive_faults = False
+        self._throttle_in, self._throttle_raw = math.nan, UNSENT  # throttle_raw of the last demand (asked every step)
 
     def request_drive_fault_clear(self) -> None:
         """Send CLEAR_FAULTS before the next throttle order (the operator left Fault through Manual)."""
@@ -87,7 +88,9 @@ class ActuatorOutput:
                 out.append(drive_clear_faults_frame())
                 self.clear_drive_faults = False
                 self.throttle_counts = UNSENT
-            raw = throttle_raw(throttle)
+            if throttle != self._throttle_in:
+                self._throttle_in, self._throttle_raw = throttle, throttle_raw(throttle)
+            raw = self._throttle_raw
             if raw != self.throttle_counts or t - self.throttle_sent_t >= REFRESH_S:
                 out.extend(throttle_frames(raw))
                 self.throttle_counts, self.throttle_sent_t = raw, t

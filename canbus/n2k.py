@@ -132,17 +132,18 @@ class PgnEncoder:
         if not self._field_ids.issuperset(fields):
             unknown = sorted(set(fields) - self._field_ids)
             raise N2kEncodeError(f"PGN {self.pgn} has no fields {unknown}; known: {field_ids(self.pgn)}")
-        if self.pgn == dc_source.PGN:
-            frames = _encode_dc_source(fields, self.source, self.priority, self.destination)
+        if self.pgn != dc_source.PGN:
+            frames = self._encode_plain(fields, timestamp)
+            if frames is not None:
+                return frames
+            frames = self._encode_via_message(fields)
         else:
-            frames = self._encode_plain(fields)
-            if frames is None:
-                frames = self._encode_via_message(fields)
+            frames = _encode_dc_source(fields, self.source, self.priority, self.destination)
         for frame in frames:
             frame.timestamp = timestamp  # the sender (or lockstep caller) stamps frames, not the codec
         return frames
 
-    def _encode_plain(self, fields) -> list[can.Message] | None:
+    def _encode_plain(self, fields, timestamp: float) -> list[can.Message] | None:
         values = {}
         lookups = self._lookups
         for field_id, value in fields.items():
@@ -168,12 +169,12 @@ class PgnEncoder:
         except (ValueError, TypeError, OverflowError, EncodeError):
             return None  # the message path words the refusal
         if not self._fast:
-            return [can.Message(arbitration_id=self._arbitration_id, is_extended_id=True, is_rx=False,
-                                data=payload)]
+            return [can.Message(timestamp=timestamp, arbitration_id=self._arbitration_id, is_extended_id=True,
+                                is_rx=False, data=payload)]
         chunks = fast_packet_fragment(_encoder.sequence_counter, payload)
         _encoder.sequence_counter = (_encoder.sequence_counter + 1) % 8
-        return [can.Message(arbitration_id=self._arbitration_id, is_extended_id=True, is_rx=False, data=chunk)
-                for chunk in chunks]
+        return [can.Message(timestamp=timestamp, arbitration_id=self._arbitration_id, is_extended_id=True,
+                            is_rx=False, data=chunk) for chunk in chunks]
 
     def _encode_via_message(self, fields) -> list[can.Message]:
         message_fields = []
@@ -252,9 +253,18 @@ def _plain_fields(*, fields, **_header) -> dict[str, float | int | None]:
     return plain
 
 
+class _SiTemplates(dict):
+    """nmea2000's SI templates by canboat PGN id. The codec asks for one on every decode; a dict's own
+    lookup answers in C, where a Python callable would run a frame each time."""
+
+    def __missing__(self, pgn_id: str):
+        template = self[pgn_id] = backend._template(pgn_id, "si")
+        return template
+
+
 # nmea2000's own codec and canboat templates, handed plain callables instead of its message classes: the
 # same decode, without building an NMEA2000Message and its NMEA2000Fields only to read two attributes.
-_plain_codec = MessageCodec(lambda pgn_id: backend._template(pgn_id, "si"), _codec_field, _plain_fields, "si")
+_plain_codec = MessageCodec(_SiTemplates().__getitem__, _codec_field, _plain_fields, "si")
 
 
 class N2kReceiver:

@@ -183,20 +183,22 @@ def _fly(plant, core, driver, logger, name, waypoints_ne, horizon, progress, wal
     next_progress = 60.0
     energy_start = _energy_wh(plant.truth)
     mission_time = 0.0
+    events = lock.events
     while not ended:
         mission_time = step() - t0
-        for event in lock.events[seen_events:]:  # the first step brings the mode change and waypoint 0
-            if event.kind is EventKind.MISSION_CURRENT:
-                steering_to = event.data["seq"]
-            elif event.kind is EventKind.MODE_CHANGED:
-                in_auto = event.data["mode"] == Mode.AUTO.value
-                if event.data["mode"] == Mode.FAULT.value:  # left only via Manual: the run is over
-                    ended = f"fault: {event.text}"
-            elif event.kind is EventKind.WAYPOINT_REACHED:
-                switches.append((mission_time, vessel.north_m, vessel.east_m))
-            elif event.kind is EventKind.MISSION_COMPLETE:
-                ended = ENDED_COMPLETE
-        seen_events = len(lock.events)
+        if len(events) > seen_events:  # the first step brings the mode change and waypoint 0
+            for event in events[seen_events:]:
+                if event.kind is EventKind.MISSION_CURRENT:
+                    steering_to = event.data["seq"]
+                elif event.kind is EventKind.MODE_CHANGED:
+                    in_auto = event.data["mode"] == Mode.AUTO.value
+                    if event.data["mode"] == Mode.FAULT.value:  # left only via Manual: the run is over
+                        ended = f"fault: {event.text}"
+                elif event.kind is EventKind.WAYPOINT_REACHED:
+                    switches.append((mission_time, vessel.north_m, vessel.east_m))
+                elif event.kind is EventKind.MISSION_COMPLETE:
+                    ended = ENDED_COMPLETE
+            seen_events = len(events)
         north.append(vessel.north_m)
         east.append(vessel.east_m)
         leg.append(steering_to if in_auto else NO_LEG)

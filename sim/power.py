@@ -233,6 +233,9 @@ class PowerModel:
         self._t: float | None = None
         self._banks = {name: _BankState(self.config.initial_soc(name)) for name in BANKS}
         self._solar_energy_wh = 0.0
+        # propeller_power_w of the last speed: the boat mostly holds one, and np.interp on a scalar is slow
+        self._propeller_speed = math.nan
+        self._propeller_w = math.nan
 
     def step(self, t: float, water_speed_mps: float, rudder_state: str, solar_w: float = 0.0) -> PowerReading:
         t = _finite("t", t)
@@ -243,9 +246,12 @@ class PowerModel:
         solar_w = _finite("solar_w", solar_w)
         if solar_w < 0.0:
             raise ValueError(f"solar_w must not be negative, got {solar_w!r}")
+        if water_speed_mps != self._propeller_speed:
+            self._propeller_w = propeller_power_w(water_speed_mps)
+            self._propeller_speed = water_speed_mps
         loads_w = {
             "electronics": self.config.electronics_power_w,
-            "actuator": propeller_power_w(water_speed_mps) + RUDDER_POWER_W[rudder_state],
+            "actuator": self._propeller_w + RUDDER_POWER_W[rudder_state],
         }
         dt_h = 0.0 if self._t is None else (t - self._t) / 3600.0
         self._t = t

@@ -7,6 +7,7 @@ dynamics (thesis §3.2.2). A stalled propeller latches a drive fault that only C
 """
 from __future__ import annotations
 
+import math
 from typing import Callable
 
 THROTTLE_FULL_SCALE = 1000          # current command for full throttle (the firmware's autonomous value)
@@ -22,6 +23,7 @@ class Acs300Drive:
         self.stall = False                # the propeller is physically jammed (injected fault)
         self.faulted = False              # the drive has latched the stall fault
         self.booting = True
+        self._speed_throttle = self._speed = math.nan  # speed_curve of the last throttle (asked every step)
 
     def command(self, run: bool, standby: bool, clear_faults: bool) -> None:
         if clear_faults and not self.stall:
@@ -52,4 +54,7 @@ class Acs300Drive:
 
     @property
     def water_speed_mps(self) -> float:
-        return self.speed_curve(self.throttle)
+        throttle = self.throttle
+        if throttle != self._speed_throttle or throttle == 0.0:  # 0.0 == -0.0, yet a curve may keep the sign
+            self._speed_throttle, self._speed = throttle, self.speed_curve(throttle)
+        return self._speed

@@ -112,3 +112,13 @@ def test_sensor_decoder_memo_returns_the_same_values_and_still_counts_refusals()
     short = can.Message(arbitration_id=frame.arbitration_id, is_extended_id=False, data=b"\x00")
     assert decoder.decode(short) is None and decoder.decode(short) is None
     assert decoder.rejected["wrong_dlc"] == 2
+
+
+def test_throttle_orders_follow_each_changed_demand():
+    output, out = ActuatorOutput(), []
+    sent = []
+    for k, throttle in enumerate([0.5, 0.5, 0.2501, -0.3, -0.3, 0.5]):
+        output.frames(k * 0.01, None, throttle, out)
+        sent.append([d.fields["value"] for d in decoded(out) if d.name == "ACS300_WR_PARAM"])
+        out.clear()
+    assert sent == [[500], [], [250], [-300], [], [500]]

@@ -178,3 +178,12 @@ def test_time_going_backwards_is_refused_and_state_is_kept():
 def test_bad_planning_inputs_are_refused_with_a_reason(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+def test_a_changed_speed_changes_the_draw_at_once_and_a_return_gives_the_same_draw():
+    # The model keeps the propeller power of the last speed; each reading must still be that of its own speed.
+    model, currents = PowerModel(), []
+    for k, speed in enumerate([1.07, 1.07, 0.0, 1.93, 1.07]):
+        currents.append(model.step(float(k), speed, "idle").actuator_current_a)
+    assert currents[1] == pytest.approx(currents[0], rel=1e-6) and currents[4] == pytest.approx(currents[0], rel=1e-6)
+    assert currents[2] < currents[1] < currents[3]

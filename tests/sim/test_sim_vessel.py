@@ -69,3 +69,19 @@ def test_measured_curve_option_drives_the_plant():
     run.step(throttle_command(1000))
     run.run_for(2.0)
     assert run.plant.truth.water_speed_mps == pytest.approx(1.93)
+
+
+def test_drive_water_speed_follows_each_change_of_command_and_state():
+    from sim.propulsion import Acs300Drive
+
+    drive = Acs300Drive(measured_water_speed)
+    drive.step(2.0)                                   # booted
+    assert drive.water_speed_mps == 0.0               # not running yet
+    drive.command(run=True, standby=False, clear_faults=False)
+    speeds = []
+    for command in (500, 500, -500, 1000, 0, 500):
+        drive.set_current_command(command)
+        speeds.append(drive.water_speed_mps)
+    assert speeds == [measured_water_speed(c / 1000) for c in (500, 500, -500, 1000, 0, 500)]
+    drive.command(run=False, standby=True, clear_faults=False)
+    assert drive.water_speed_mps == 0.0
