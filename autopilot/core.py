@@ -23,6 +23,8 @@ from autopilot.estimation.lever_arm import LeverArm
 from autopilot.estimation.local_frame import LocalFrame
 from autopilot.guidance.l2plus import aim_point, lateral_acceleration
 from autopilot.guidance.rudder import rudder_command
+from autopilot.guidance.turns import (anticipated_switch_distance, capture_acceleration, heading_change,
+                                      min_turn_radius)
 from autopilot.guidance.speed import SpeedController
 from autopilot.health.faults import ANY_MODE_TRIGGERS, FaultMonitor, HealthLimits
 from autopilot.mission.sequencer import Action, ActionKind, MissionSequencer
@@ -59,6 +61,10 @@ class _Gains:
         self.max_rudder = math.radians(g("RUDDER_MAX"))
         self.init_point = g("INIT_POINT_DIST")
         self.switch_dist = g("WP_SWITCH_DIST")
+        self.anticipate = g("WP_ANTICIPATE") >= 0.5
+        self.turn_lead = g("TURN_LEAD")
+        self.capture_time = g("TURN_CAPTURE")
+        self.min_turn_radius = min_turn_radius(self.wheelbase, self.max_rudder)
         self.loop = g("MIS_END_ACTION") >= 0.5
         self.mission_throttle = g("MIS_THROTTLE")
         self.spd_kp, self.spd_ki, self.spd_ff, self.spd_max = g("SPD_KP"), g("SPD_KI"), g("SPD_FF"), g("SPD_MAX")
@@ -120,6 +126,7 @@ class AutopilotCore:
         self.target_bearing = math.nan
         self.a_cmd = 0.0
         self.aim_behind = False
+        self.capture_until = -math.inf  # until then the turn onto the new leg is captured (turns.py)
         self.rudder_cmd: float | None = None
         self.throttle_cmd: float | None = None
         self.speed_setpoint = math.nan
@@ -311,11 +318,24 @@ class AutopilotCore:
         if not self.sequencer.active:
             return NEUTRAL
         wp0_n, wp0_e, wp1_n, wp1_e = self.sequencer.leg()
-        demand = self._steer(wp0_n, wp0_e, wp1_n, wp1_e)
-        actions = self.sequencer.update(self.north, self.east, self._g.switch_dist, self._g.loop)
+        demand = self._steer(wp0_n, wp0_e, wp1_n, wp1_e, capture=t < self.capture_until)
+        actions = self.sequencer.update(self.north, self.east, self._switch_distance(wp0_n, wp0_e, wp1_n, wp1_e),
+                                        self._g.loop)
         if actions:
+            if any(action.kind is ActionKind.REACHED for action in actions):
+                self.capture_until = t + self._g.capture_time
             self._apply_actions(t, actions)
         return demand
+
+    def _switch_distance(self, wp0_n: float, wp0_e: float, wp1_n: float, wp1_e: float) -> float:
+        """WP_SWITCH_DIST, or farther out where the turn onto the next leg must begin (at most half the leg)."""
+        g = self._g
+        following = self.sequencer.following_waypoint() if g.anticipate else None
+        if following is None:
+            return g.switch_dist
+        turn = heading_change((wp0_n, wp0_e), (wp1_n, wp1_e), following)
+        anticipated = anticipated_switch_distance(turn, self.ground_speed, g.min_turn_radius, g.turn_lead)
+        return max(g.switch_dist, min(anticipated, 0.5 * math.hypot(wp1_n - wp0_n, wp1_e - wp0_e)))
 
     def begin_return(self, t: float) -> str:
         if self.home is None or self.frame is None:
@@ -344,7 +364,8 @@ class AutopilotCore:
         return self._steer(self.goto_origin[0], self.goto_origin[1], target_n, target_e)
 
     # ------------------------------------------------------------------ guidance (thesis §4.4)
-    def _steer(self, wp0_n: float, wp0_e: float, wp1_n: float, wp1_e: float) -> Demand:
+    def _steer(self, wp0_n: float, wp0_e: float, wp1_n: float, wp1_e: float, capture: bool = False) -> Demand:
+        """Rudder and throttle for the leg wp0 -> wp1; `capture`: the boat is turning onto it (turns.py)."""
         g = self._g
         self.steer_leg = (wp0_n, wp0_e, wp1_n, wp1_e)
         if not self.position_fix:
@@ -362,6 +383,12 @@ class AutopilotCore:
         self.target_bearing = math.atan2(wp1_e - self.east, wp1_n - self.north)
         self.a_cmd, self.aim_behind = lateral_acceleration(self.north, self.east, self.v_north, self.v_east,
                                                            aim.north, aim.east, self.aim_behind)
+        if capture and not self.aim_behind:
+            length = math.hypot(wp1_n - wp0_n, wp1_e - wp0_e)
+            a_capture = capture_acceleration(aim.crosstrack, self.v_north, self.v_east,
+                                             (wp1_n - wp0_n) / length, (wp1_e - wp0_e) / length)
+            if abs(a_capture) > abs(self.a_cmd):
+                self.a_cmd = a_capture
         water = self.sensors.water_speed_mps
         rudder = rudder_command(self.a_cmd, self.yaw_rate, self.ground_speed,
                                 water if water == water else self.ground_speed,
@@ -410,6 +437,7 @@ class AutopilotCore:
         self.speed_setpoint = math.nan
         self.mission_throttle_override = math.nan
         self.speed_controller.reset()
+        self.capture_until = -math.inf
         actions = self.sequencer.start(items, points, (self.north, self.east), first_seq, self._g.loop,
                                        self._g.init_point)
         self._apply_actions(t, actions)

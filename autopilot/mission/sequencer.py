@@ -79,6 +79,22 @@ class MissionSequencer:
         target = self.initial_point if self.initial_point is not None else self.points[self.index]
         return self.prev[0], self.prev[1], target[0], target[1]
 
+    def following_waypoint(self) -> tuple[float, float] | None:
+        """Where the leg after the current one ends, when the boat will turn onto one at the target.
+
+        None while heading for the initial point (it lies on the first leg's line), at the last
+        waypoint, or when an RTL item comes next; DO_CHANGE_SPEED items in between are passed over.
+        """
+        if not self.active or self.initial_point is not None:
+            return None
+        for i in range(self.index + 1, len(self.items)):
+            command = self.items[i].command
+            if command == CMD_NAV_WAYPOINT:
+                return self.points[i]
+            if command != CMD_DO_CHANGE_SPEED:
+                return None
+        return None
+
     def update(self, p_n: float, p_e: float, switch_distance: float, loop: bool) -> list[Action]:
         """Switch to the next leg when the target is within `switch_distance` (or the leg is shorter)."""
         if not self.active:

@@ -115,3 +115,20 @@ def test_initial_point_before_first_waypoint_on_the_first_leg_line():
     assert seq.leg() == (0.0, -50.0, -30.0, 0.0)
     assert seq.update(-30.0, 0.0, 10.0, False) == []   # the initial point is not a mission item
     assert seq.leg() == (-30.0, 0.0, 0.0, 0.0) and seq.current_seq == 0
+
+
+def test_following_waypoint_is_where_the_next_leg_ends():
+    items = [wp(0, 0, 0), wp(1, 0, 0, command=178, param1=0, param2=1.0, param3=-1), wp(2, 0, 0), wp(3, 0, 0, command=20)]
+    seq, _ = sequence(items, [(0.0, 0.0), None, (100.0, 0.0), None])
+    assert seq.following_waypoint() == (100.0, 0.0)   # the speed item in between is passed over
+    seq.update(0.0, 0.0, 10.0, False)
+    assert seq.following_waypoint() is None           # an RTL comes next: no leg to turn onto
+    last, _ = sequence([wp(0, 0, 0), wp(1, 0, 0)], [(0.0, 0.0), (100.0, 0.0)], first=1)
+    assert last.following_waypoint() is None          # the last waypoint
+
+
+def test_no_following_waypoint_while_heading_for_the_initial_point():
+    seq, _ = sequence([wp(0, 0, 0), wp(1, 0, 0)], [(0.0, 0.0), (100.0, 0.0)], ip=30.0)
+    assert seq.following_waypoint() is None           # the initial point lies on the first leg's line
+    seq.update(-30.0, 0.0, 10.0, False)
+    assert seq.following_waypoint() == (100.0, 0.0)
