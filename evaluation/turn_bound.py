@@ -43,7 +43,8 @@ LEAD_IN_RADII = 3.0          # the window starts this far before both the corner
 # Arc angles (deg) of the grid: dense near 0, where the small counter-steering arcs of the best
 # manoeuvres lie.
 ARC_GRID_DEG = (0, 2.5, 5, 10, 15, 20, 30, 45, 60, 80, 100, 120, 140, 160, 180, 210, 240, 270, 300, 330)
-STRAIGHT_GRID_RADII = (0.0, 0.25, 1.0)
+STRAIGHT_GRID_RADII = (0.0, 0.5)
+STRAIGHT_MAX_RADII = 3.0     # the refinement's bound on each straight
 SEARCH_SAMPLES = 160         # samples per candidate window in the coarse search
 REFINED_PATTERNS = 3         # sign patterns refined after the grid
 # Compass search stages: (samples per window, first step, last step); steps in rad and radii. The
@@ -286,7 +287,7 @@ def _family(turn_rad: float, signs: tuple[int, int, int], params: np.ndarray, ra
 
 def _refine(turn_rad: float, signs, start: np.ndarray, radius_m: float) -> np.ndarray:
     """Compass search from a grid point: try +-step on each parameter, halve the step when none helps."""
-    upper = np.array([2.0 * math.pi, 2.0 * math.pi, 2.0 * max(STRAIGHT_GRID_RADII), 2.0 * max(STRAIGHT_GRID_RADII)])
+    upper = np.array([2.0 * math.pi, 2.0 * math.pi, STRAIGHT_MAX_RADII, STRAIGHT_MAX_RADII])
     best = start.copy()
     for samples, first_step, last_step in REFINE_STAGES:
         def cost(params):
