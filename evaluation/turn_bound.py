@@ -26,13 +26,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from evaluation.runner import resolve_mission
+from evaluation.runner import EvaluationError, resolve_mission
 from sim.rudder import RUDDER_LIMIT_RAD
 from sim.vessel import WHEELBASE_M
 from survey.thesis_missions import THESIS_MISSION_NAMES
 
 MIN_TURN_RADIUS_M = WHEELBASE_M / math.tan(RUDDER_LIMIT_RAD)   # eq. 3.6 at full rudder: 5.88 m
-CRUISE_MPS = 1.45            # the speed trapezoid's cruise
+CRUISE_MPS = 1.45            # issue 6's cruise speed (the plateau of the speed trapezoid)
 PERIOD_S = 0.01              # the 100 Hz loop samples the error at this period
 REPORT_SPEEDS_MPS = (1.0, 1.45, 1.9)
 TARGET_STD_M = 0.3           # issue 6's calm-water target
@@ -63,6 +63,7 @@ class CornerBound:
     turn_rad: float
     i2: float                      # integral of e^2 dt over the window, m^2 s
     i1: float                      # integral of e dt, m s
+    max_error_m: float             # largest |e| against the active leg
     time_change_s: float           # window time minus the time along the legs between its ends
     switch_before_corner_m: float  # along the old leg from the switch point to the corner (< 0: after)
     departure_before_corner_m: float  # where the boat leaves the old line (< 0: past the corner)
@@ -229,10 +230,13 @@ def evaluate_corner(turn_rad: float, segments: tuple[tuple[float, float], ...], 
     when `switch_at_departure` (the textbook tangent-arc rule).
     """
     _check_turn(turn_rad)
+    if abs(turn_rad) < STRAIGHT_TURN_RAD:
+        raise TurnBoundError("no corner to evaluate: the legs are one line")
     curvature = np.array([[k for k, _ in segments]], dtype=float)
     length = np.array([[s for _, s in segments]], dtype=float)
-    if np.any(length < 0) or np.any(np.abs(curvature) > 1.0 / radius_m + 1e-12):
-        raise TurnBoundError("segments need lengths >= 0 and curvatures within the turn limit")
+    if not (np.all(np.isfinite(curvature)) and np.all(np.isfinite(length))) or np.any(length < 0) \
+            or np.any(np.abs(curvature) > 1.0 / radius_m + 1e-12):
+        raise TurnBoundError("segments need finite lengths >= 0 and curvatures within the turn limit")
     windows = _windows(turn_rad, curvature, length, radius_m)
     ds = speed_mps * period_s
     s = (np.arange(int(windows.total_length[0] / ds) + 1) * ds)[None, :]
@@ -246,19 +250,22 @@ def evaluate_corner(turn_rad: float, segments: tuple[tuple[float, float], ...], 
     else:
         i2_rows, i1_rows, switch_rows = _best_switch(old, new, np.full((1, 1), period_s))
         i2, i1, switch = float(i2_rows[0]), float(i1_rows[0]), int(switch_rows[0])
+        if switch == 0:   # the best switch may lie before the window: its figures would not be the least
+            raise TurnBoundError(f"the best switch is at the start of the {LEAD_IN_RADII} R lead-in; lengthen it")
+    active = np.concatenate([old[0, :switch], new[0, switch:]])
     switch_s = s[0, min(switch, s.shape[1] - 1)]
     ends = np.cumsum(windows.length[0])
     segment = min(int(np.searchsorted(ends, switch_s, side="right")), len(ends) - 1)
     switch_x, _, _ = _advance(windows.start_x[0, segment], windows.start_y[0, segment], windows.start_h[0, segment],
                               windows.curvature[0, segment], switch_s - (ends[segment] - windows.length[0, segment]))
-    landing = windows.landing[0]
-    along_legs = -windows.start_x[0, 0] + landing[0] * math.cos(turn_rad) + landing[1] * math.sin(turn_rad)
+    landing_along = windows.landing[0, 0] * math.cos(turn_rad) + windows.landing[0, 1] * math.sin(turn_rad)
+    along_legs = -windows.start_x[0, 0] + landing_along
     return CornerBound(
-        turn_rad=turn_rad, i2=i2, i1=i1,
+        turn_rad=turn_rad, i2=i2, i1=i1, max_error_m=float(np.abs(active).max()),
         time_change_s=float((windows.total_length[0] - along_legs) / speed_mps),
         switch_before_corner_m=float(-switch_x),
         departure_before_corner_m=float(-windows.departure_x[0]),
-        landing_after_corner_m=float(landing[0] * math.cos(turn_rad) + landing[1] * math.sin(turn_rad)),
+        landing_after_corner_m=float(landing_along),
         segments=tuple((float(k), float(s_)) for k, s_ in zip(curvature[0], length[0])),
     )
 
@@ -317,7 +324,7 @@ def best_corner(turn_rad: float, speed_mps: float = CRUISE_MPS, radius_m: float 
     if not (math.isfinite(speed_mps) and speed_mps > 0 and math.isfinite(radius_m) and radius_m > 0):
         raise TurnBoundError(f"speed {speed_mps!r} m/s and radius {radius_m!r} m must be positive")
     if abs(turn_rad) < STRAIGHT_TURN_RAD:
-        return CornerBound(turn_rad, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, ())
+        return CornerBound(turn_rad, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, ())
     found = []
     for signs, params in _best_manoeuvres(_search_key(turn_rad), radius_m):
         # the last arc is re-solved for this very turn, so the manoeuvre ends exactly parallel to it
@@ -379,6 +386,9 @@ def mission_bound(name_or_path: str, speed_mps: float = CRUISE_MPS, radius_m: fl
     waypoint 0 (from the approach) is left out, which only lowers the bound.
     """
     turns, leg_lengths = mission_geometry(name_or_path)
+    if not turns and sum(leg_lengths) == 0.0:
+        raise TurnBoundError(f"{name_or_path}: no path after waypoint 0 to measure")
+    # corners whose turns agree to 0.01 deg (the projection bends a pattern's 90 deg) share one result
     distinct: dict[float, CornerBound] = {}
     for turn in turns:
         if _search_key(turn) not in distinct:
@@ -400,7 +410,7 @@ def format_report(bounds: list[MissionBound]) -> str:
              f"{PERIOD_S} s; target |mean| <= {TARGET_MEAN_M} m, std <= {TARGET_STD_M} m", "",
              "per corner (best manoeuvre found; switch = distance of the switch point before the corner):",
              f"{'mission':<16}{'V m/s':>6}{'turn deg':>9}{'count':>6}{'switch m':>9}{'I2 m2s':>9}{'I1 ms':>8}"
-             f"{'dT s':>7}{'tangent I2':>11}  arcs (deg, + left) |straights m|"]
+             f"{'dT s':>7}{'max|e| m':>9}{'tangent I2':>11}  arcs (deg, + left) |straights m|"]
     for bound in bounds:
         rows: dict[float, list] = {}
         for corner, (tangent_i2, _, _) in zip(bound.corners, bound.tangent_arc):
@@ -409,7 +419,7 @@ def format_report(bounds: list[MissionBound]) -> str:
             shape = " ".join(f"{math.degrees(s * k):+.1f}" if k else f"|{s:.2f}|" for k, s in corner.segments)
             lines.append(f"{bound.mission:<16}{bound.speed_mps:>6.2f}{turn_deg:>9.2f}{count:>6}"
                          f"{corner.switch_before_corner_m:>9.2f}{corner.i2:>9.2f}{corner.i1:>8.2f}"
-                         f"{corner.time_change_s:>7.2f}{tangent_i2:>11.2f}  {shape}")
+                         f"{corner.time_change_s:>7.2f}{corner.max_error_m:>9.2f}{tangent_i2:>11.2f}  {shape}")
     lines += ["", "mission bound (population std and mean over the samples after acquisition):",
               f"{'mission':<16}{'V m/s':>6}{'corners':>8}{'T s':>8}{'mean m':>8}{'std m':>7}"
               f"{'tangent std':>12}{'target std':>11}"]
@@ -429,7 +439,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         bounds = [mission_bound(name, speed) for name in (args.mission or THESIS_MISSION_NAMES)
                   for speed in (args.speed or REPORT_SPEEDS_MPS)]
-    except (TurnBoundError, ValueError, RuntimeError) as error:
+    except (ValueError, EvaluationError) as error:   # TurnBoundError and the survey's MissionError included
         print(f"turn_bound: {error}", file=sys.stderr)
         return 2
     print(format_report(bounds))

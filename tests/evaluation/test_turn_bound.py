@@ -39,6 +39,7 @@ def test_sampled_tangent_arc_matches_its_closed_form(turn_deg):
     assert sampled.time_change_s == pytest.approx(time_change, abs=1e-9)
     # the first sample against the new leg lies within one sample's travel past the departure
     assert sampled.switch_before_corner_m == pytest.approx(R * math.tan(abs(turn) / 2), abs=V * PERIOD_S)
+    assert sampled.max_error_m == pytest.approx(largest, abs=V * PERIOD_S)
 
 
 @pytest.mark.parametrize("turn_deg", TRAPEZOID_TURNS_DEG)
@@ -49,7 +50,7 @@ def test_optimum_is_never_worse_than_the_tangent_arc(turn_deg):
 
 def test_straight_through_costs_nothing():
     corner = best_corner(0.0)
-    assert (corner.i2, corner.i1, corner.time_change_s) == (0.0, 0.0, 0.0)
+    assert (corner.i2, corner.i1, corner.max_error_m, corner.time_change_s) == (0.0, 0.0, 0.0, 0.0)
 
 
 def test_left_and_right_turns_mirror():
@@ -97,9 +98,9 @@ def test_best_manoeuvre_replayed_by_the_bicycle_model_gives_the_same_figures():
     corner = best_corner(turn)
     i2, i1, settled, max_rudder = _replay(turn, corner.segments)
     assert max_rudder <= math.radians(45.0) + 1e-12
-    assert i2 == pytest.approx(corner.i2, rel=0.01)
+    assert i2 == pytest.approx(corner.i2, rel=1e-3)
     # near the best switch i2 is flat over a few samples while i1 is not (the error flips sign there)
-    assert i1 == pytest.approx(corner.i1, abs=0.3)
+    assert i1 == pytest.approx(corner.i1, abs=0.05)
     assert np.abs(settled).max() < 0.01                        # it ends on the new leg, parallel to it
 
 
@@ -134,9 +135,15 @@ def test_impossible_speeds_are_refused(speed):
         best_corner(math.pi / 2, speed)
 
 
-def test_manoeuvre_tighter_than_the_turn_limit_is_refused():
+@pytest.mark.parametrize("segments", [((2.0 / R, R * math.pi / 4),), ((1.0 / R, -1.0),), ((1.0 / R, math.nan),)])
+def test_manoeuvre_beyond_the_turn_limit_or_malformed_is_refused(segments):
     with pytest.raises(TurnBoundError):
-        evaluate_corner(math.pi / 2, ((2.0 / R, R * math.pi / 4),))
+        evaluate_corner(math.pi / 2, segments)
+
+
+def test_evaluating_a_corner_that_is_not_there_is_refused():
+    with pytest.raises(TurnBoundError):
+        evaluate_corner(0.0, ())
 
 
 def test_command_prints_the_table(capsys):
