@@ -432,7 +432,8 @@ def format_report(bounds: list[MissionBound]) -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m evaluation.turn_bound", description=__doc__.splitlines()[0])
     parser.add_argument("--mission", action="append", default=None,
-                        help=f"thesis mission name or mission file (repeatable; default: {', '.join(THESIS_MISSION_NAMES)})")
+                        help="thesis mission name or mission file "
+                             f"(repeatable; default: {', '.join(THESIS_MISSION_NAMES)})")
     parser.add_argument("--speed", action="append", type=float, default=None,
                         help=f"boat speed m/s (repeatable; default: {', '.join(map(str, REPORT_SPEEDS_MPS))})")
     args = parser.parse_args(argv)
