@@ -9,6 +9,7 @@ Leaving Fault sends the ACS300 CLEAR_FAULTS once, before the next throttle order
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import can
 
@@ -34,11 +35,18 @@ def rudder_order_frames(angle_rad: float) -> list[can.Message]:
 
 def throttle_frames(raw: int) -> list[can.Message]:
     """ACS300 velocity command (RUN or STANDBY) then the current command carrying the throttle."""
+    return [can.Message(arbitration_id=arbitration_id, is_extended_id=False, data=data, dlc=len(data))
+            for arbitration_id, data in _throttle_payloads(raw)]
+
+
+@lru_cache(maxsize=256)
+def _throttle_payloads(raw: int) -> tuple[tuple[int, bytes], ...]:
+    """The id and bytes of `throttle_frames`, encoded once per value (the orders go out at least once a
+    second, and `encode_custom` validates every signal each time)."""
     command = Acs300Command.RUN if raw != 0 else Acs300Command.STANDBY
-    return [
-        encode_custom("ACS300_VEL_CMD", torque_feed_forward=0, velocity_command=0, command=int(command)),
-        encode_custom("ACS300_WR_PARAM", address=ACS300_PARAM_CURRENT_COMMAND, value=raw),
-    ]
+    frames = (encode_custom("ACS300_VEL_CMD", torque_feed_forward=0, velocity_command=0, command=int(command)),
+              encode_custom("ACS300_WR_PARAM", address=ACS300_PARAM_CURRENT_COMMAND, value=raw))
+    return tuple((frame.arbitration_id, bytes(frame.data)) for frame in frames)
 
 
 def drive_clear_faults_frame() -> can.Message:

@@ -221,8 +221,9 @@ class Plant:
         if "rc" in emulated:
             first_rc = len(out)
             self.rc.emit(tick, t, out)
-            for msg in out[first_rc:]:       # on the bus our own actuators hear the RC node too
-                self._apply_command(msg)
+            if len(out) > first_rc:
+                for msg in out[first_rc:]:       # on the bus our own actuators hear the RC node too
+                    self._apply_command(msg)
         if self.hil.busy[phase]:
             self.hil.emit(tick, t, out)
         if faults and Fault.CAN_GARBAGE in faults and self.garbage.busy[phase]:

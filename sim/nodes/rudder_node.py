@@ -105,7 +105,7 @@ class RudderNode:
 
     def step(self, dt: float) -> None:
         actuator = self.actuator
-        if not self.driving_allowed:
+        if self.motor_inoperable or not self.powered:       # not driving_allowed (a property costs a call)
             actuator.set_order(actuator.angle_rad)
         elif self.calibration is not Calibration.NONE:
             sweeping = self.calibration is not Calibration.TO_CENTRE
@@ -134,7 +134,7 @@ class RudderNode:
         reaching the order restarts it."""
         a = self.actuator
         error = a.delayed_order_rad - a.angle_rad
-        if abs(error) <= BANG_BANG_THRESHOLD_RAD or not self.driving_allowed:
+        if abs(error) <= BANG_BANG_THRESHOLD_RAD or self.motor_inoperable or not self.powered:
             if self._stall_timer or self._stall_direction:
                 self._restart_stall_check()
             return

@@ -122,3 +122,19 @@ def test_throttle_orders_follow_each_changed_demand():
         sent.append([d.fields["value"] for d in decoded(out) if d.name == "ACS300_WR_PARAM"])
         out.clear()
     assert sent == [[500], [], [250], [-300], [], [500]]
+
+
+def test_throttle_frames_are_fresh_messages_equal_to_validated_encodes():
+    from autopilot.actuators import throttle_frames
+    from canbus.custom import encode_custom
+    from canbus.nodes import ACS300_PARAM_CURRENT_COMMAND, Acs300Command
+
+    for raw in (0, 1, -700, 1000, 0, 1):
+        command = Acs300Command.RUN if raw else Acs300Command.STANDBY
+        expected = [encode_custom("ACS300_VEL_CMD", torque_feed_forward=0, velocity_command=0, command=int(command)),
+                    encode_custom("ACS300_WR_PARAM", address=ACS300_PARAM_CURRENT_COMMAND, value=raw)]
+        first, again = throttle_frames(raw), throttle_frames(raw)
+        for got in (first, again):
+            assert [(m.arbitration_id, m.is_extended_id, m.dlc, bytes(m.data), m.timestamp) for m in got] == \
+                [(m.arbitration_id, m.is_extended_id, m.dlc, bytes(m.data), m.timestamp) for m in expected]
+        assert all(a is not b for a, b in zip(first, again))  # a receiver may stamp its own copy
