@@ -190,10 +190,7 @@ class AutopilotCore:
         if s.gps_fix_new:
             s.gps_fix_new = False
             self._offer_fix(t, s.lat_deg, s.lon_deg, s.gnss_mode == GNSS_MODE_3D, s.gps_fix_repeat)
-        if s.sog_mps == s.sog_mps:
-            vn, ve = s.sog_mps * math.cos(s.cog_rad), s.sog_mps * math.sin(s.cog_rad)
-        else:
-            vn = ve = 0.0
+        vn, ve = s.gps_velocity_ne
         heading = s.yaw if s.yaw == s.yaw else 0.0
         if g.lever_arm:
             dvn, dve = g.antenna.induced_velocity_ne(heading, self.yaw_rate)

@@ -197,10 +197,10 @@ class Plant:
                              d.drift_north_mps, d.drift_east_mps, d.yaw_rate_rps)
         self.receiver.record(v.north_m, v.east_m, v.heading_rad, v.ground_north_mps, v.ground_east_mps,
                              v.yaw_rate_rps)
-        if self._power_schedule.due(tick):
+        if self._power_schedule.pattern[phase]:
             solar_w = self.config.solar_w if self.config.solar else 0.0
             self.power = self.power_model.step(t, v.water_speed_mps, self.rudder_node.power_state, solar_w)
-        new_solution = self.gps.update_solution(tick, t)
+        new_solution = self.gps.solution_schedule.pattern[phase] and self.gps.update_solution(tick, t)
 
         # Each node is looked at only on the ticks where one of its schedules is due. (`faults and`: an
         # enum key is hashed in Python, and there are usually no faults to look up.)

@@ -61,6 +61,7 @@ class SensorState:
         self.satellites = 0
         self.cog_rad = math.nan
         self.sog_mps = math.nan
+        self.gps_velocity_ne = (0.0, 0.0)  # sog along cog, north/east m/s (worked out per 129026, not per step)
         self.gps_vel_t = NEVER
         self.gps_dop_t = NEVER
         self.gps_time_us = 0          # 126992 date+time in unix microseconds, 0 until received
@@ -146,6 +147,7 @@ class SensorState:
         self._seen("gps", t, valid)
         if valid:
             self.cog_rad, self.sog_mps, self.gps_vel_t = float(cog), float(sog), t
+            self.gps_velocity_ne = (self.sog_mps * math.cos(self.cog_rad), self.sog_mps * math.sin(self.cog_rad))
 
     def _gnss_position(self, t: float, d: Decoded) -> None:
         sats = d.fields.get("numberOfSvs")

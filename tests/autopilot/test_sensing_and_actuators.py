@@ -25,6 +25,8 @@ def test_readings_are_decoded_in_si():
          + bf.rudder(-0.2) + bf.prop(150))
     assert (state.lat_deg, state.lon_deg) == pytest.approx((36.95, -122.0), abs=1e-7) and state.gnss_mode == 2
     assert state.cog_rad == pytest.approx(1.0, abs=1e-4) and state.sog_mps == pytest.approx(1.5)
+    assert SensorState().gps_velocity_ne == (0.0, 0.0)  # no 129026 yet: at rest
+    assert state.gps_velocity_ne == (state.sog_mps * math.cos(state.cog_rad), state.sog_mps * math.sin(state.cog_rad))
     assert state.yaw == pytest.approx(0.5, abs=2e-4) and state.rate_z == pytest.approx(0.1, abs=3e-4)
     assert state.water_speed_mps == pytest.approx(1.4)
     assert state.rudder_angle_rad == pytest.approx(-0.2)
