@@ -149,7 +149,9 @@ class AutopilotCore:
         dt = t - self.t if self._started else NOMINAL_DT
         dt = MAX_DT if dt > MAX_DT else (0.0 if dt < 0.0 else dt)
         self.t, self._started = t, True
-        self._refresh_gains()
+        revision = getattr(self.params, "revision", None)
+        if revision is None or revision != self._gains_revision:  # the check is here: a call per step costs
+            self._refresh_gains()
         sensors, decode = self.sensors, self.decoder.decode
         for msg in frames:
             decoded = decode(msg)
@@ -159,7 +161,9 @@ class AutopilotCore:
         if t >= self._next_health_t:
             self._next_health_t = t + HEALTH_PERIOD_S
             self._check_health(t)
-        self._check_rc_override(t)
+        rc_manual = self.sensors.rc_manual(t, self._g.limits.node_timeout)
+        if rc_manual != self.rc_override:
+            self._change_rc_override(t, rc_manual)
         demand = self.mode.update(self, t)
         if not self.armed and self.mode.mode is not Mode.FAULT:
             demand = NEUTRAL
@@ -170,12 +174,10 @@ class AutopilotCore:
         return out
 
     def _refresh_gains(self) -> None:
-        revision = getattr(self.params, "revision", None)
-        if revision is None or revision != self._gains_revision:
-            self._g = _Gains(self.params)
-            self._gains_revision = revision
-            self.gps_filter.startup_fixes = self._g.startup_fixes
-            self.gps_filter.slew_limit_mps = self._g.slew_limit
+        self._g = _Gains(self.params)
+        self._gains_revision = getattr(self.params, "revision", None)
+        self.gps_filter.startup_fixes = self._g.startup_fixes
+        self.gps_filter.slew_limit_mps = self._g.slew_limit
 
     # ------------------------------------------------------------------ estimation (thesis §4.2-4.3)
     def _estimate(self, t: float, dt: float) -> None:
@@ -268,10 +270,7 @@ class AutopilotCore:
             self.fault_reasons = tuple(sorted(causes))
             self._switch_mode(t, Mode.FAULT, f"Fault: {', '.join(self.fault_reasons)}", SEVERITY_EMERGENCY)
 
-    def _check_rc_override(self, t: float) -> None:
-        manual = self.sensors.rc_manual(t, self._g.limits.node_timeout)
-        if manual == self.rc_override:
-            return
+    def _change_rc_override(self, t: float, manual: bool) -> None:
         self.rc_override = manual
         if manual:
             text = "RC override: the RC transmitter drives the actuators"

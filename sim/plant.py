@@ -180,20 +180,17 @@ class Plant:
         """Frames refused while taking commands, counted by reason (canbus.frames.BusDecoder)."""
         return self.decoder.rejected
 
-    def _emulated(self, t: float) -> frozenset[str]:
-        present = self.presence.present_keys(t)
-        return self.config.emulate - present if present else self.config.emulate
-
     def _advance(self, tick: int, t: float, out: list[can.Message]) -> None:
-        emulated = self._emulated(t)
+        present = self.presence.present_keys(t)     # the nodes emulated now: configured, and not heard
+        emulated = self.config.emulate - present if present else self.config.emulate
         faults = self.faults
         phase = tick % TICKS_PER_SECOND
         if "rudder" in emulated and self.rudder_node.powered:
             self.rudder_node.step(DT)
-        self.drive.step(t)
+        water_speed = self.drive.step(t)
         v = self.vessel
         d = self.env.step(t, v.north_m, v.east_m, v.heading_rad)
-        self.kinematics.step(DT, self.drive.water_speed_mps, self.actuator.effective_angle_rad,
+        self.kinematics.step(DT, water_speed, self.actuator.effective_angle_rad,
                              d.drift_north_mps, d.drift_east_mps, d.yaw_rate_rps)
         self.receiver.record(v.north_m, v.east_m, v.heading_rad, v.ground_north_mps, v.ground_east_mps,
                              v.yaw_rate_rps)

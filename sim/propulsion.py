@@ -36,10 +36,12 @@ class Acs300Drive:
     def set_current_command(self, value: int) -> None:
         self.current_command = max(-THROTTLE_FULL_SCALE, min(THROTTLE_FULL_SCALE, int(value)))
 
-    def step(self, t: float) -> None:
+    def step(self, t: float) -> float:
+        """Advance to t; returns the water speed the propeller now gives (`water_speed_mps`)."""
         self.booting = t < BOOT_TIME_S
         if self.stall and self.running and self.current_command != 0:
             self.faulted = True
+        return self.water_speed_mps
 
     @property
     def throttle(self) -> float:

@@ -34,7 +34,7 @@ class LeverArm:
 
     The heading changes only when an IMU frame arrives (25 Hz) while the loop asks at 100 Hz, so its
     cosine and sine are kept until it changes (a zero heading is always worked out again: 0.0 == -0.0,
-    yet their sines differ in sign).
+    yet their sines differ in sign). The check sits in each method: a call per step is what it saves.
     """
 
     __slots__ = ("x_fwd", "y_stbd", "_heading", "_cos", "_sin")
@@ -44,16 +44,18 @@ class LeverArm:
         self._heading = math.nan
         self._cos = self._sin = math.nan
 
-    def _rotation(self, heading: float) -> tuple[float, float]:
-        if heading != self._heading or heading == 0.0:
-            self._heading, self._cos, self._sin = heading, math.cos(heading), math.sin(heading)
-        return self._cos, self._sin
+    def _rotate(self, heading: float) -> None:
+        self._heading, self._cos, self._sin = heading, math.cos(heading), math.sin(heading)
 
     def offset_ne(self, heading: float) -> tuple[float, float]:
-        c, s = self._rotation(heading)
+        if heading != self._heading or heading == 0.0:
+            self._rotate(heading)
+        c, s = self._cos, self._sin
         return self.x_fwd * c - self.y_stbd * s, self.x_fwd * s + self.y_stbd * c
 
     def induced_velocity_ne(self, heading: float, yaw_rate: float) -> tuple[float, float]:
-        c, s = self._rotation(heading)
+        if heading != self._heading or heading == 0.0:
+            self._rotate(heading)
+        c, s = self._cos, self._sin
         x, y = -yaw_rate * self.y_stbd, yaw_rate * self.x_fwd
         return x * c - y * s, x * s + y * c

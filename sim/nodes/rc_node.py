@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from canbus.nodes import ACS300_PARAM_CURRENT_COMMAND, Acs300Command, NodeId, RcStatus
 from sim.frames import CustomFrame, pgn_frames
 from sim.nodes import NODE_STATUS_HZ, NodeStatusFrame
-from sim.schedule import RateSchedule
+from sim.schedule import TICKS_PER_SECOND, RateSchedule
 
 RUDDER_FULL_SCALE = 450            # 0.1 deg
 RUDDER_DEADBAND = 36               # 8 % of 450
@@ -99,14 +99,11 @@ class RcNode:
         self._last_throttle: int | None = None
         self._calibrations_sent = 0
 
-    def status(self) -> int:
-        tx = self.transmitter
-        return (_CONNECTED if tx.on else 0) | (_MANUAL if tx.on and tx.manual else 0)
-
     def emit(self, tick: int, t: float, out: list) -> None:
+        """Runs every tick (a change goes out at once), so it calls as little as it can."""
         tx = self.transmitter
-        status = self.status()
-        if self.status_schedule.due(tick) or status != self._last_status:
+        status = (_CONNECTED if tx.on else 0) | (_MANUAL if tx.on and tx.manual else 0)
+        if self.status_schedule.pattern[tick % TICKS_PER_SECOND] or status != self._last_status:
             out.append(self.status_frame.build(t, status, 0, self.plant.power.electronics_voltage_v))
         entering_manual = bool(status & _MANUAL) and not (self._last_status or 0) & _MANUAL
         self._last_status = status
