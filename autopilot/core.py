@@ -152,11 +152,7 @@ class AutopilotCore:
         revision = getattr(self.params, "revision", None)
         if revision is None or revision != self._gains_revision:  # the check is here: a call per step costs
             self._refresh_gains()
-        sensors, decode = self.sensors, self.decoder.decode
-        for msg in frames:
-            decoded = decode(msg)
-            if decoded is not None:
-                sensors.apply(t, decoded)
+        self.sensors.apply_frames(t, frames, self.decoder.decode)
         self._estimate(t, dt)
         if t >= self._next_health_t:
             self._next_health_t = t + HEALTH_PERIOD_S

@@ -89,9 +89,10 @@ def encode_custom(name: str, **signals: float | int | None) -> can.Message:
 
 @cache
 def _frame(frame_id: int):
-    """The DBC message with this id and its "not available" raw values (KeyError for an unknown id)."""
+    """The DBC message with this id, its name and length (cantools properties, read once) and its "not
+    available" raw values (KeyError for an unknown id)."""
     message = database().get_message_by_frame_id(frame_id)
-    return message, _sentinels(message.name)
+    return message, message.name, message.length, _sentinels(message.name)
 
 
 def decode_custom(msg: can.Message) -> tuple[str, dict[str, float | int | None]]:
@@ -103,14 +104,12 @@ def decode_custom(msg: can.Message) -> tuple[str, dict[str, float | int | None]]
     if msg.is_extended_id:
         raise CanDecodeError("extended_id", f"0x{msg.arbitration_id:08X} is a 29-bit id")
     try:
-        message, sentinels = _frame(msg.arbitration_id)
+        message, name, length, sentinels = _frame(msg.arbitration_id)
     except KeyError:
         raise CanDecodeError("unknown_id", f"no custom frame 0x{msg.arbitration_id:03X}") from None
     data = bytes(msg.data)
-    if len(data) != message.length:
-        raise CanDecodeError(
-            "wrong_dlc", f"{message.name} needs {message.length} bytes, got {len(data)}"
-        )
+    if len(data) != length:
+        raise CanDecodeError("wrong_dlc", f"{name} needs {length} bytes, got {len(data)}")
     # decode_simple: what decode does for a frame that is not a container (the DBC has none)
     values = message.decode_simple(data, decode_choices=False, scaling=True)
     if sentinels:
@@ -118,4 +117,4 @@ def decode_custom(msg: can.Message) -> tuple[str, dict[str, float | int | None]]
         for signal_name, sentinel in sentinels.items():
             if raw[signal_name] == sentinel:
                 values[signal_name] = None
-    return message.name, values
+    return name, values

@@ -32,6 +32,7 @@ class Decoded(NamedTuple):
 
 
 RejectionCallback = Callable[[can.Message, str], None]
+_new_decoded = tuple.__new__
 
 
 @cache
@@ -53,30 +54,30 @@ class BusDecoder:
         self.rejected: Counter[str] = Counter()
 
     def decode(self, msg: can.Message) -> Decoded | None:
+        # Decoded is built with tuple.__new__, as its own _make does: its generated __new__ is a Python call.
         try:
-            return self._decode(msg)
+            if msg.is_error_frame:
+                return self._reject(msg, "error_frame")
+            if msg.is_remote_frame:
+                return self._reject(msg, "remote_frame")
+            if not msg.is_extended_id:
+                try:
+                    name, fields = decode_custom(msg)
+                except CanDecodeError as exc:
+                    return self._reject(msg, exc.reason)
+                return _new_decoded(Decoded, (name, msg.arbitration_id, None, fields.get("node_id"), fields,
+                                              msg.timestamp, None, None))
+            found = self._n2k.feed_fields(msg)
+            if self._n2k.last_rejection is not None:
+                self._reject(msg, self._n2k.last_rejection)
+            if found is None:
+                return None
+            pgn, source, priority, _destination, fields = found
+            return _new_decoded(Decoded, (_n2k_name(pgn), msg.arbitration_id, pgn, source, fields, msg.timestamp,
+                                          priority, pgn_name(pgn)))
         except Exception:  # noqa: BLE001 - the bus must never take the autopilot down
             self._reject(msg, "internal_error")
             return None
-
-    def _decode(self, msg: can.Message) -> Decoded | None:
-        if msg.is_error_frame:
-            return self._reject(msg, "error_frame")
-        if msg.is_remote_frame:
-            return self._reject(msg, "remote_frame")
-        if not msg.is_extended_id:
-            try:
-                name, fields = decode_custom(msg)
-            except CanDecodeError as exc:
-                return self._reject(msg, exc.reason)
-            return Decoded(name, msg.arbitration_id, None, fields.get("node_id"), fields, msg.timestamp)
-        found = self._n2k.feed_fields(msg)
-        if self._n2k.last_rejection is not None:
-            self._reject(msg, self._n2k.last_rejection)
-        if found is None:
-            return None
-        pgn, source, priority, _destination, fields = found
-        return Decoded(_n2k_name(pgn), msg.arbitration_id, pgn, source, fields, msg.timestamp, priority, pgn_name(pgn))
 
     def _reject(self, msg: can.Message, reason: str) -> None:
         self.rejected[reason] += 1

@@ -16,8 +16,9 @@ from dataclasses import dataclass, field
 from functools import cache
 
 import can
-from nmea2000 import NMEA2000Decoder, NMEA2000Field, NMEA2000Message, backend, create_encoder
-from nmea2000._canboat import DecodeError, EncodeError, MessageCodec, Raw, can_id_compose, fast_packet_fragment
+from nmea2000 import NMEA2000Field, NMEA2000Message, backend, create_encoder
+from nmea2000._canboat import (DecodeError, EncodeError, MessageCodec, Raw, can_id_compose, can_id_decompose,
+                               fast_packet_fragment)
 from nmea2000.consts import FieldTypes
 from nmea2000.input_formats import N2KFormat
 
@@ -293,7 +294,8 @@ class N2kReceiver:
         self.last_rejection = None
         if not msg.is_extended_id:
             return self._reject("not_extended_id")
-        pgn, source, destination, priority = NMEA2000Decoder.extract_header(msg.arbitration_id)
+        # nmea2000's header split (NMEA2000Decoder.extract_header is this C call in a Python wrapper)
+        priority, pgn, source, destination = can_id_decompose(msg.arbitration_id & 0x1FFFFFFF)
         if pgn not in self.pgns:
             return self._reject("unsupported_pgn")
         data = bytes(msg.data)

@@ -63,17 +63,21 @@ class CustomFrame:
         self._repeats_reuse = not any(s.is_float for s in self._message.signals)
 
     def payload(self, **signals: float | int) -> bytes:
-        return self._payload(signals)
-
-    def build(self, t: float, **signals: float | int) -> can.Message:
-        return can.Message(timestamp=t, arbitration_id=self.frame_id, is_extended_id=False,
-                           data=self._payload(signals), check=False)
-
-    def _payload(self, signals: dict[str, float | int]) -> bytes:
         # Nodes repeat readings (a steady rudder, a status word): the last payload serves again.
         last = self._last
         if last is not None and last[0] == signals and self._repeats_reuse:
             return last[1]
+        return self._encode(signals)
+
+    def build(self, t: float, **signals: float | int) -> can.Message:
+        last = self._last   # payload()'s reuse, written out here: a call per frame is what it would cost
+        if last is not None and last[0] == signals and self._repeats_reuse:
+            data = last[1]
+        else:
+            data = self._encode(signals)
+        return can.Message(timestamp=t, arbitration_id=self.frame_id, is_extended_id=False, data=data, check=False)
+
+    def _encode(self, signals: dict[str, float | int]) -> bytes:
         if self._compiled is None:
             data = self._message.encode(signals, scaling=True, padding=False, strict=False)
         else:

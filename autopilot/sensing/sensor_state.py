@@ -8,7 +8,10 @@ error; for the propeller drive: heartbeats and not booting; for the RC node: in 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
+
+import can
 
 from canbus.frames import Decoded
 from canbus.nodes import Acs300Status, NodeId, RcError, RcStatus, RudderError, RudderStatus
@@ -105,6 +108,17 @@ class SensorState:
         handler = _HANDLERS.get(decoded.name)
         if handler is not None:
             handler(self, t, decoded)
+
+    def apply_frames(self, t: float, frames: Iterable[can.Message],
+                     decode: Callable[[can.Message], Decoded | None]) -> None:
+        """`apply` each frame that `decode` turns into a `Decoded`, in one loop (a call less per frame)."""
+        handlers = _HANDLERS
+        for msg in frames:
+            decoded = decode(msg)
+            if decoded is not None:
+                handler = handlers.get(decoded.name)
+                if handler is not None:
+                    handler(self, t, decoded)
 
     def _seen(self, name: str, t: float, valid: bool) -> None:
         self.last_seen[name] = t

@@ -140,3 +140,12 @@ def test_throttle_frames_are_fresh_messages_equal_to_validated_encodes():
             assert [(m.arbitration_id, m.is_extended_id, m.dlc, bytes(m.data), m.timestamp) for m in got] == \
                 [(m.arbitration_id, m.is_extended_id, m.dlc, bytes(m.data), m.timestamp) for m in expected]
         assert all(a is not b for a, b in zip(first, again))  # a receiver may stamp its own copy
+
+
+def test_apply_frames_gives_the_state_of_applying_each_decode():
+    frames = (bf.gps_fix(36.95, -122.0) + bf.cog_sog(1.0, 1.5) + bf.imu(0.5, 0.1) + bf.water_speed(1.4)
+              + bf.rudder(-0.2) + bf.prop(150))
+    one_by_one, in_one_loop = SensorState(), SensorState()
+    feed(one_by_one, 2.0, frames)
+    in_one_loop.apply_frames(2.0, frames, BusDecoder().decode)
+    assert vars(in_one_loop) == vars(one_by_one)
