@@ -176,32 +176,34 @@ class SensorState:
             self.gps_time_t = t
         self._seen("gps", t, False)
 
+    # The Tokimec's six frames come 25 times a second and are always valid: they mark the IMU seen and
+    # valid themselves (what `_seen("imu", t, True)` does, without the call).
     def _imu_attitude(self, t: float, d: Decoded) -> None:
         self.yaw, self.pitch, self.roll = d.fields["yaw"], d.fields["pitch"], d.fields["roll"]
-        self._seen("imu", t, True)
+        self.last_seen["imu"] = self.last_valid["imu"] = t
 
     def _imu_rates(self, t: float, d: Decoded) -> None:
         self.rate_x, self.rate_y, self.rate_z = d.fields["x_rate"], d.fields["y_rate"], d.fields["z_rate"]
         self.imu_rates_new = True
-        self._seen("imu", t, True)
+        self.last_seen["imu"] = self.last_valid["imu"] = t
 
     def _imu_accel(self, t: float, d: Decoded) -> None:
         self.accel_x, self.accel_y, self.accel_z = d.fields["x_accel"], d.fields["y_accel"], d.fields["z_accel"]
-        self._seen("imu", t, True)
+        self.last_seen["imu"] = self.last_valid["imu"] = t
 
     def _tokimec_position(self, t: float, d: Decoded) -> None:
         self.tok_lat, self.tok_lon, self.tok_gps_t = d.fields["latitude"], d.fields["longitude"], t
-        self._seen("imu", t, True)
+        self.last_seen["imu"] = self.last_valid["imu"] = t
 
     def _tokimec_est_position(self, t: float, d: Decoded) -> None:
         self.tok_est_lat, self.tok_est_lon, self.tok_gps_t = d.fields["latitude"], d.fields["longitude"], t
-        self._seen("imu", t, True)
+        self.last_seen["imu"] = self.last_valid["imu"] = t
 
     def _tokimec_velocity(self, t: float, d: Decoded) -> None:
         f = d.fields
         self.tok_course, self.tok_speed, self.tok_mag_bearing = f["course"], f["speed"], f["magnetic_bearing"]
         self.tok_status, self.tok_gps_t = int(f["tokimec_status"]), t
-        self._seen("imu", t, True)
+        self.last_seen["imu"] = self.last_valid["imu"] = t
 
     def _water_speed(self, t: float, d: Decoded) -> None:
         speed = d.fields.get("speedWaterReferenced")

@@ -7,7 +7,7 @@ import math
 from sim.gnss import GnssFix, GnssReceiver
 from sim.nodes import GPS200_ADDRESS
 from sim.frames import pgn_frames
-from sim.schedule import RateSchedule, busy_pattern
+from sim.schedule import TICKS_PER_SECOND, RateSchedule, busy_pattern
 
 DESIRED_MODE_AUTO = 3
 METHOD_NO_GNSS, METHOD_GNSS_FIX = 0, 1
@@ -52,23 +52,24 @@ class Gps200Node:
         return cfg.start_days_since_1970 + days, seconds - days * SECONDS_PER_DAY
 
     def emit(self, tick: int, t: float, out: list, new_solution: bool) -> None:
+        phase = tick % TICKS_PER_SECOND  # patterns looked up directly: due() would be a call each
         fix = self.latest
         valid = fix.mode is not None
         lat, lon = self.latest_latlon
-        if self.position_schedule.due(tick):
+        if self.position_schedule.pattern[phase]:
             out.extend(pgn_frames(t, 129025, {"latitude": lat, "longitude": lon}, GPS200_ADDRESS))
         if new_solution:
             out.extend(pgn_frames(t, 129026, {
                 "sid": self.sid, "cogReference": 0,
                 "cog": fix.cog_rad if valid else None, "sog": fix.sog_mps if valid else None,
             }, GPS200_ADDRESS))
-        if self.dop_schedule.due(tick):
+        if self.dop_schedule.pattern[phase]:
             out.extend(pgn_frames(t, 129539, {
                 "sid": self.sid, "desiredMode": DESIRED_MODE_AUTO, "actualMode": fix.mode,
                 "hdop": fix.hdop if valid else None, "vdop": fix.vdop if valid else None,
                 "tdop": 1.0 if valid else None,
             }, GPS200_ADDRESS))
-        if self.second_schedule.due(tick):
+        if self.second_schedule.pattern[phase]:
             days, seconds = self._date_time(t)
             out.extend(pgn_frames(t, 129029, {
                 "sid": self.sid, "date": days, "time": seconds, "latitude": lat, "longitude": lon,

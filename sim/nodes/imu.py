@@ -9,7 +9,7 @@ from canbus.nodes import ImuStatus, NodeId
 from sim.environment import GRAVITY
 from sim.frames import CustomFrame
 from sim.nodes import NODE_STATUS_HZ, NodeStatusFrame
-from sim.schedule import RateSchedule, busy_pattern
+from sim.schedule import TICKS_PER_SECOND, RateSchedule, busy_pattern
 
 TOKIMEC_HZ = 25
 # Aligned, compass calibrated, temperature/accelerometer/gyro/detection/processor/all sensors OK.
@@ -37,11 +37,12 @@ class ImuNode:
         self.tokimec_alive = True
 
     def emit(self, tick: int, t: float, out: list) -> None:
+        phase = tick % TICKS_PER_SECOND  # patterns looked up directly: due() would be a call each
         plant = self.plant
-        if self.status_schedule.due(tick):
+        if self.status_schedule.pattern[phase]:
             status = ImuStatus.TOKIMEC_ACTIVE if self.tokimec_alive else 0
             out.append(self.status_frame.build(t, status, 0, plant.power.electronics_voltage_v))
-        if not (self.tokimec_alive and self.schedule.due(tick)):
+        if not (self.tokimec_alive and self.schedule.pattern[phase]):
             return
         v = plant.vessel
         d = plant.env.disturbance

@@ -6,7 +6,7 @@ from canbus.dc_source import SOLAR_ARRAY_1
 from canbus.nodes import NodeId
 from sim.frames import pgn_frames
 from sim.nodes import NODE_STATUS_HZ, SOLAR_CHARGER_ADDRESS, NodeStatusFrame
-from sim.schedule import RateSchedule, busy_pattern
+from sim.schedule import TICKS_PER_SECOND, RateSchedule, busy_pattern
 
 
 class PowerNode:
@@ -25,16 +25,17 @@ class PowerNode:
         self.solar_sid = 0
 
     def emit(self, tick: int, t: float, out: list) -> None:
+        phase = tick % TICKS_PER_SECOND  # patterns looked up directly: due() would be a call each
         reading = self.plant.power
-        if self.battery_schedule.due(tick):
+        if self.battery_schedule.pattern[phase]:
             self.sid = (self.sid + 1) % 250
             out.extend(pgn_frames(t, 127508, {"instance": 0, "voltage": reading.actuator_voltage_v,
                                               "current": reading.actuator_current_a, "temperature": None,
                                               "sid": self.sid}, int(NodeId.POWER)))
-        if self.solar and self.solar_schedule.due(tick):
+        if self.solar and self.solar_schedule.pattern[phase]:
             self.solar_sid = (self.solar_sid + 1) % 250
             out.extend(pgn_frames(t, 127173, {"sid": self.solar_sid, "sourceId": SOLAR_ARRAY_1,
                                               "voltage": reading.solar_voltage_v, "current": reading.solar_current_a},
                                   SOLAR_CHARGER_ADDRESS))
-        if self.status_schedule.due(tick):
+        if self.status_schedule.pattern[phase]:
             out.append(self.status_frame.build(t, 0, 0, reading.electronics_voltage_v))

@@ -15,7 +15,7 @@ from canbus.nodes import NodeId, RudderError, RudderStatus
 from sim.frames import CustomFrame, pgn_frames
 from sim.nodes import NODE_STATUS_HZ, NodeStatusFrame
 from sim.rudder import RUDDER_LIMIT_RAD, RudderActuator
-from sim.schedule import RateSchedule, busy_pattern
+from sim.schedule import TICKS_PER_SECOND, RateSchedule, busy_pattern
 
 PORT_LIMIT_ADC = 3500          # pot reading at the port limit switch (+45 deg)
 STARBOARD_LIMIT_ADC = 500      # pot reading at the starboard limit switch (-45 deg)
@@ -170,18 +170,19 @@ class RudderNode:
         return int(status), int(errors)
 
     def emit(self, tick: int, t: float, out: list) -> None:
+        phase = tick % TICKS_PER_SECOND  # patterns looked up directly: due() would be a call each
         if not self.powered:
             return
         a = self.actuator
-        if self.angle_schedule.due(tick):
+        if self.angle_schedule.pattern[phase]:
             out.extend(pgn_frames(t, 127245, {"instance": None, "directionOrder": 0, "angleOrder": None,
                                               "position": self.measured_angle_rad}, int(NodeId.RUDDER)))
-        if self.details_schedule.due(tick):
+        if self.details_schedule.pattern[phase]:
             out.append(self.details.build(
                 t, pot_adc=pot_adc(a.effective_angle_rad), port_limit_adc=self.port_limit_adc,
                 starboard_limit_adc=self.starboard_limit_adc, enabled=1, calibrated=int(self.calibrated),
                 calibrating=int(self.calibration is not Calibration.NONE),
                 starboard_limit_hit=int(a.at_starboard_limit), port_limit_hit=int(a.at_port_limit)))
-        if self.status_schedule.due(tick):
+        if self.status_schedule.pattern[phase]:
             status, errors = self.status_bits()
             out.append(self.status_frame.build(t, status, errors, self.plant.power.electronics_voltage_v))

@@ -6,7 +6,7 @@ import math
 
 from sim.frames import pgn_frames
 from sim.nodes import WSO100_ADDRESS
-from sim.schedule import RateSchedule, busy_pattern
+from sim.schedule import TICKS_PER_SECOND, RateSchedule, busy_pattern
 
 APPARENT = 2
 OUTSIDE_TEMPERATURE, OUTSIDE_HUMIDITY = 1, 1
@@ -33,15 +33,16 @@ class Wso100Node:
         self.sid = 0
 
     def emit(self, tick: int, t: float, out: list) -> None:
+        phase = tick % TICKS_PER_SECOND  # patterns looked up directly: due() would be a call each
         plant = self.plant
-        if self.wind_schedule.due(tick):
+        if self.wind_schedule.pattern[phase]:
             self.sid = (self.sid + 1) % 250
             v, d = plant.vessel, plant.env.disturbance
             speed, angle = apparent_wind(d.wind_to_north_mps, d.wind_to_east_mps, v.ground_north_mps,
                                          v.ground_east_mps, v.heading_rad)
             out.extend(pgn_frames(t, 130306, {"sid": self.sid, "windSpeed": speed, "windAngle": angle,
                                               "reference": APPARENT}, WSO100_ADDRESS))
-        if self.air_schedule.due(tick):
+        if self.air_schedule.pattern[phase]:
             cfg = plant.config
             out.extend(pgn_frames(t, 130311, {
                 "sid": self.sid, "temperatureSource": OUTSIDE_TEMPERATURE, "humiditySource": OUTSIDE_HUMIDITY,
