@@ -1,12 +1,15 @@
 """The best crosstrack figures any boat with the SeaSlug's turn limit could reach on a mission.
 
 An IDEAL boat (kinematic bicycle model, thesis eq. 3.6/3.7: psi_dot = -v tan(delta) / L, constant
-speed, instant rudder, perfect position) still has to turn at each corner with curvature at most
-1/R, R = L / tan(45 deg), whatever its speed. Measured as the thesis does (`evaluation.crosstrack`:
-the error against the leg being steered, which jumps at the waypoint switch), every corner costs a
-least integral of e^2 dt; the straight parts cost nothing. This module finds that least cost per
-corner over the manoeuvres optimal control allows (max-curvature arcs joined by straights, with the
-switch point free) and turns it into the least mission std and mean.
+speed, perfect position) still has to turn at each corner with curvature at most 1/R,
+R = L / tan(45 deg). Measured as the thesis does (`evaluation.crosstrack`: the error against the leg
+being steered, which jumps at the waypoint switch), every corner costs a least integral of e^2 dt;
+the straight parts cost nothing. This module finds that least cost per corner, with the switch
+point free, for two boats, and turns it into the least mission std and mean:
+- instant rudder: curvature changes at once, so the optimal manoeuvres are max-curvature arcs joined
+  by straights, and the figures do not depend on the speed;
+- the real rudder (thesis Fig. 3.4, `sim.rudder`): the angle slews at 25.78 deg/s within +-45 deg, so
+  the manoeuvres are rudder-rate plans (full-rate ramps and holds) and the speed matters.
 
     python -m evaluation.turn_bound                      # the thesis missions at 1.0, 1.45 and 1.9 m/s
     python -m evaluation.turn_bound --mission bowtie --speed 1.45
@@ -581,9 +584,14 @@ def _least_switch_cost(old: np.ndarray, new: np.ndarray, width: np.ndarray) -> n
     new_total = np.cumsum((width * (b0 + b1) / 2.0)[:, ::-1], axis=1)[:, ::-1]
     new_after = np.hstack([new_total[:, 1:], zero])
     with np.errstate(divide="ignore", invalid="ignore"):
-        f = np.clip(np.nan_to_num((b0 - a0) / ((a1 - a0) - (b1 - b0)), nan=0.0, posinf=1.0, neginf=0.0), 0.0, 1.0)
-    inside = width * (a0 * f + (a1 - a0) * f ** 2 / 2.0 + b0 * (1.0 - f) + (b1 - b0) * (1.0 - f ** 2) / 2.0)
-    return (old_before + inside + new_after).min(axis=1)
+        crossing = np.clip(np.nan_to_num((b0 - a0) / ((a1 - a0) - (b1 - b0)), nan=0.0), 0.0, 1.0)
+
+    def inside(f):   # the interval's cost with the switch a fraction f into it
+        return width * (a0 * f + (a1 - a0) * f ** 2 / 2.0 + b0 * (1.0 - f) + (b1 - b0) * (1.0 - f ** 2) / 2.0)
+
+    # the crossing is the interval's best switch where the old error overtakes the new one, else an end is
+    least_inside = np.minimum(np.minimum(inside(0.0), inside(1.0)), inside(crossing))
+    return (old_before + least_inside + new_after).min(axis=1)
 
 
 def evaluate_rudder_corner(turn_rad: float, pieces: tuple[tuple[float, float], ...], speed_mps: float = CRUISE_MPS,
@@ -597,11 +605,14 @@ def evaluate_rudder_corner(turn_rad: float, pieces: tuple[tuple[float, float], .
     _check_speed(speed_mps)
     if abs(turn_rad) < STRAIGHT_TURN_RAD:
         raise TurnBoundError("no corner to evaluate: the legs are one line")
-    table = np.array(pieces, dtype=float).reshape(-1, 2)
+    try:
+        table = np.array(pieces, dtype=float).reshape(-1, 2)
+    except (TypeError, ValueError):
+        table = np.full((1, 2), np.nan)
     if not np.all(np.isfinite(table)) or np.any(table[:, 1] < 0) \
             or np.any(np.abs(table[:, 0]) > RUDDER_RATE_RPS * (1.0 + 1e-12)):
-        raise TurnBoundError(f"pieces need finite durations >= 0 and rates within +-{math.degrees(RUDDER_RATE_RPS)}"
-                             " deg/s")
+        raise TurnBoundError(f"pieces need to be (rate, duration) pairs, finite durations >= 0 and rates within "
+                             f"+-{math.degrees(RUDDER_RATE_RPS)} deg/s")
     start, rate, duration = (column[None, :] for column in _clipped_pieces(tuple(map(tuple, table))))
     end_angle = float(start[0, -1] + rate[0, -1] * duration[0, -1]) if len(pieces) else 0.0
     if abs(end_angle) > END_ANGLE_TOLERANCE_RAD:

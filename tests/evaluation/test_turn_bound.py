@@ -278,7 +278,8 @@ def test_best_rudder_plan_replayed_through_the_actuator_gives_the_same_figures()
 
 
 @pytest.mark.parametrize("pieces", [((2 * R_RATE, 1.0), (-2 * R_RATE, 1.0)), ((R_RATE, -1.0), (-R_RATE, -1.0)),
-                                    ((R_RATE, math.nan), (-R_RATE, 1.0)), ((math.inf, 1.0),)])
+                                    ((R_RATE, math.nan), (-R_RATE, 1.0)), ((math.inf, 1.0),),
+                                    ((R_RATE, 1.0, 2.0),), ((R_RATE, 1.0), (-R_RATE,)), "ramp"])
 def test_rudder_plan_beyond_the_actuator_or_malformed_is_refused(pieces):
     with pytest.raises(TurnBoundError, match="pieces need"):
         evaluate_rudder_corner(math.pi / 2, pieces)
