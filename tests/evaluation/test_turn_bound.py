@@ -15,6 +15,7 @@ from sim.vessel import WHEELBASE_M
 
 R = MIN_TURN_RADIUS_M
 V = CRUISE_MPS
+R_RATE = RUDDER_RATE_RPS
 TRAPEZOID_TURNS_DEG = (126.87, 53.13)
 SUBSTEPS = 10
 
@@ -174,9 +175,6 @@ def test_command_refuses_an_unknown_mission(capsys):
 
 
 # --- the real rudder -----------------------------------------------------------------------------
-
-R_RATE = RUDDER_RATE_RPS
-
 
 def test_rudder_tangent_arc_ramps_at_full_rate_to_full_rudder_and_back():
     turn = math.radians(126.87)
