@@ -157,7 +157,7 @@ class AutopilotCore:
         if t >= self._next_health_t:
             self._next_health_t = t + HEALTH_PERIOD_S
             self._check_health(t)
-        rc_manual = self.sensors.rc_manual(t, self._g.limits.node_timeout)
+        rc_manual = t - self.sensors.rc_manual_t <= self._g.limits.node_timeout   # sensors.rc_manual(t, ...)
         if rc_manual != self.rc_override:
             self._change_rc_override(t, rc_manual)
         demand = self.mode.update(self, t)

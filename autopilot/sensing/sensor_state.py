@@ -53,6 +53,7 @@ class SensorState:
         self.last_seen = dict.fromkeys(SUBSYSTEMS, NEVER)    # any frame of the subsystem
         self.last_valid = dict.fromkeys(SUBSYSTEMS, NEVER)   # a frame with valid data
         self.nodes: dict[int, NodeStatus] = {}
+        self.rc_manual_t = NEVER     # time of the latest RC node STATUS if it said manual, else NEVER
         # GPS
         self.gps_fix_t = NEVER        # time of the latest not-yet-consumed 129025 position
         self.gps_fix_new = False
@@ -135,6 +136,7 @@ class SensorState:
             self.rudder_calibrating = bool(status & _RUDDER_CALIBRATING)
             self._seen("rudder", t, ok)
         elif node == _RC_NODE:
+            self.rc_manual_t = t if status & _RC_MANUAL else NEVER
             self._seen("rc", t, bool(status & _RC_MANUAL) and not errors & _RC_ESTOP)
 
     def _gnss_dops(self, t: float, d: Decoded) -> None:
@@ -302,9 +304,9 @@ class SensorState:
         return status.errors if status is not None and t - status.t <= timeout else 0
 
     def rc_manual(self, t: float, timeout: float) -> bool:
-        """The RC node says its transmitter is connected with the switch in manual (it drives)."""
-        status = self.nodes.get(_RC_NODE)
-        return status is not None and t - status.t <= timeout and bool(status.status & _RC_MANUAL)
+        """The RC node says its transmitter is connected with the switch in manual (it drives). The
+        core asks every step, as `t - rc_manual_t <= timeout`, without this call."""
+        return t - self.rc_manual_t <= timeout
 
     def estop_seen(self, t: float, timeout: float) -> bool:
         return bool(self.node_errors(_RC_NODE, t, timeout) & _RC_ESTOP
