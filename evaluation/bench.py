@@ -21,8 +21,8 @@ import uuid
 
 from autopilot.loop_timing import DeadlineSchedule, TimingStats
 from evaluation.lockstep import Lockstep
-from evaluation.runner import (FIX_TIMEOUT_S, GCS_HEARTBEAT_TICKS, PERIOD_S, EvaluationSpec, make_core,
-                               make_plant, evaluate, mission_items, resolve_mission)
+from evaluation.runner import (FIX_TIMEOUT_S, GCS_HEARTBEAT_TICKS, PERIOD_S, EvaluationError, EvaluationSpec,
+                               make_core, make_plant, evaluate, mission_items, resolve_mission)
 
 
 class _TimedPlant:
@@ -68,9 +68,13 @@ def lockstep_figures(mission: str = "trapezoid", seconds: float = 300.0) -> dict
     plant = _TimedPlant(make_plant(EvaluationSpec(mission=mission), start))
     lock = Lockstep(plant, timed, PERIOD_S)
     lock.upload(mission_items(waypoints))
-    lock.run_until_true(lambda: core.snapshot().position_fix, FIX_TIMEOUT_S)
-    core.set_actuators_enabled(lock.t, True)
-    lock.start_mission(0)
+    # As the runner's operator: with a fix, arm and start, retried each second while refused (a fault
+    # trigger such as "gps bad" clears a moment after the first fix). Unchecked, the figures were Manual's.
+    while not (core.snapshot().position_fix and core.set_actuators_enabled(lock.t, True).accepted
+               and lock.start_mission(0).accepted):
+        if lock.t > FIX_TIMEOUT_S:
+            raise EvaluationError(f"bench mission {mission} not started after {FIX_TIMEOUT_S:.0f} s of simulated time")
+        lock.run_for(1.0)
     timed.stats = TimingStats(capacity=round(seconds / PERIOD_S))  # only the steps in Auto count
     plant.seconds = 0.0
     cpu_start = time.process_time()
