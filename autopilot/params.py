@@ -54,14 +54,14 @@ PARAMETERS: tuple[ParamSpec, ...] = (
     ParamSpec("WP_SWITCH_DIST", 10.0, 1.0, 200.0, "m",
               "A waypoint is reached when the distance to it is below this (firmware "
               "L2+_SwitchDist); consecutive waypoints must be at least this far apart."),
-    ParamSpec("WP_ANTICIPATE", 0, 0, 1, "",
+    ParamSpec("WP_ANTICIPATE", 1, 0, 1, "",
               "1 = switch to the next leg where a tightest-radius turn onto it must begin, "
               "R tan(turn/2) + |Vg| TURN_LEAD before the waypoint (R = WHEELBASE / tan RUDDER_MAX; at "
               "most half the leg, never nearer than WP_SWITCH_DIST); 0 = at WP_SWITCH_DIST as the "
               "firmware did.", integer=True),
     ParamSpec("TURN_LEAD", 1.5, 0.0, 10.0, "s",
               "Response time allowed for by WP_ANTICIPATE: GPS latency plus rudder slew."),
-    ParamSpec("TURN_CAPTURE", 0.0, 0.0, 120.0, "s",
+    ParamSpec("TURN_CAPTURE", 20.0, 0.0, 120.0, "s",
               "For this long after a waypoint switch, while the boat closes the new leg at a steep "
               "angle, steer at least as hard as the arc that meets it tangentially; 0 = L2+ alone."),
     ParamSpec("MIS_END_ACTION", 0, 0, 1, "",
