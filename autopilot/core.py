@@ -22,6 +22,7 @@ from autopilot.estimation.imu_filter import LowPass, euler_rates, low_pass_alpha
 from autopilot.estimation.lever_arm import LeverArm
 from autopilot.estimation.local_frame import LocalFrame
 from autopilot.guidance.l2plus import aim_point, lateral_acceleration
+from autopilot.guidance.corner_plan import CornerManoeuvre, corner_plan
 from autopilot.guidance.rudder import rudder_command
 from autopilot.guidance.turns import (anticipated_switch_distance, capture_acceleration, heading_change,
                                       min_turn_radius)
@@ -42,6 +43,12 @@ NOMINAL_DT = 0.01
 # once), which adds at most 0.05 s to each documented detection time.
 HEALTH_PERIOD_S = 0.05
 MAX_DT = 0.1        # a longer gap (a stalled shell) is integrated as this, not extrapolated blindly
+# Planned corners (guidance/corner_plan.py) are looked up within this distance of the corner, need this
+# much more of both legs than the plan covers, and start only from steady tracking.
+CORNER_LOOKOUT_M = 40.0
+CORNER_MARGIN_M = 5.0
+CORNER_MAX_OFFSET_M = 2.0
+CORNER_MAX_COURSE_OFFSET = math.radians(15.0)
 _OUTLIERS = frozenset({FixVerdict.SLEW, FixVerdict.ZERO, FixVerdict.OUT_OF_RANGE})
 SEVERITY_EMERGENCY, SEVERITY_CRITICAL, SEVERITY_WARNING, SEVERITY_NOTICE, SEVERITY_INFO = 0, 2, 4, 5, 6
 
@@ -65,6 +72,9 @@ class _Gains:
         self.turn_lead = g("TURN_LEAD")
         self.capture_time = g("TURN_CAPTURE")
         self.min_turn_radius = min_turn_radius(self.wheelbase, self.max_rudder)
+        # the tabled plans use the full +-45 deg of the rudder
+        self.corner_plans = g("CORNER_PLAN") >= 0.5 and self.max_rudder >= math.radians(45.0) - 1e-9
+        self.corner_lead = g("CORNER_LEAD")
         self.loop = g("MIS_END_ACTION") >= 0.5
         self.mission_throttle = g("MIS_THROTTLE")
         self.spd_kp, self.spd_ki, self.spd_ff, self.spd_max = g("SPD_KP"), g("SPD_KI"), g("SPD_FF"), g("SPD_MAX")
@@ -127,6 +137,7 @@ class AutopilotCore:
         self.a_cmd = 0.0
         self.aim_behind = False
         self.capture_until = -math.inf  # until then the turn onto the new leg is captured (turns.py)
+        self.corner: CornerManoeuvre | None = None  # a planned corner being flown (corner_plan.py)
         self.rudder_cmd: float | None = None
         self.throttle_cmd: float | None = None
         self.speed_setpoint = math.nan
@@ -317,15 +328,57 @@ class AutopilotCore:
             return self._follow_goto(t)
         if not self.sequencer.active:
             return NEUTRAL
-        wp0_n, wp0_e, wp1_n, wp1_e = self.sequencer.leg()
+        leg = self.sequencer.leg()
+        wp0_n, wp0_e, wp1_n, wp1_e = leg
         demand = self._steer(wp0_n, wp0_e, wp1_n, wp1_e, capture=t < self.capture_until)
-        actions = self.sequencer.update(self.north, self.east, self._switch_distance(wp0_n, wp0_e, wp1_n, wp1_e),
-                                        self._g.loop)
+        switch_distance = self._switch_distance(wp0_n, wp0_e, wp1_n, wp1_e)
+        if self.corner is None:
+            self.corner, wait = self._plan_corner(t, leg)
+            if wait:
+                switch_distance = 0.0   # the planned corner starts farther on; it switches legs itself
+        if self.corner is not None:
+            rudder, switch = self.corner.step(t, leg, self.sensors.yaw)
+            if rudder is None:
+                self.corner = None
+            else:
+                demand = Demand(rudder, demand.throttle)
+                switch_distance = math.inf if switch else 0.0
+        actions = self.sequencer.update(self.north, self.east, switch_distance, self._g.loop)
         if actions:
             if any(action.kind is ActionKind.REACHED for action in actions):
                 self.capture_until = t + self._g.capture_time
             self._apply_actions(t, actions)
         return demand
+
+    def _plan_corner(self, t: float, leg: tuple[float, float, float, float]) -> tuple[CornerManoeuvre | None, bool]:
+        """(a planned corner starting now, or None; whether to hold off switching until its start).
+
+        A plan starts where its table says (metres before the corner, allowing CORNER_LEAD for the age of
+        the position estimate and the rudder's delay), if the boat is then tracking the leg steadily and
+        both legs have room for it; otherwise the corner is turned by anticipation and capture.
+        """
+        g = self._g
+        following = self.sequencer.following_waypoint() if g.corner_plans else None
+        if following is None or not self.position_fix:
+            return None, False
+        wp0_n, wp0_e, wp1_n, wp1_e = leg
+        length = math.hypot(wp1_n - wp0_n, wp1_e - wp0_e)
+        t_n, t_e = (wp1_n - wp0_n) / length, (wp1_e - wp0_e) / length
+        to_go = (wp1_n - self.north) * t_n + (wp1_e - self.east) * t_e - self.ground_speed * g.corner_lead
+        if to_go > CORNER_LOOKOUT_M:
+            return None, False
+        course_in = math.atan2(t_e, t_n)
+        course_out = math.atan2(following[1] - wp1_e, following[0] - wp1_n)
+        plan = corner_plan(-math.remainder(course_out - course_in, math.tau), self.ground_speed, g.wheelbase)
+        if plan is None or plan.departure_m > length - CORNER_MARGIN_M or \
+                plan.landing_m > math.hypot(following[0] - wp1_n, following[1] - wp1_e) - CORNER_MARGIN_M:
+            return None, False
+        if to_go > plan.departure_m:
+            return None, True
+        course_offset = math.remainder(math.atan2(self.v_east, self.v_north) - course_in, math.tau)
+        if abs(self.crosstrack) > CORNER_MAX_OFFSET_M or abs(course_offset) > CORNER_MAX_COURSE_OFFSET:
+            return None, False
+        return CornerManoeuvre(plan, t, leg, (wp1_n, wp1_e, following[0], following[1])), False
 
     def _switch_distance(self, wp0_n: float, wp0_e: float, wp1_n: float, wp1_e: float) -> float:
         """WP_SWITCH_DIST, or farther out where the turn onto the next leg must begin (at most half the leg)."""
@@ -438,6 +491,7 @@ class AutopilotCore:
         self.mission_throttle_override = math.nan
         self.speed_controller.reset()
         self.capture_until = -math.inf
+        self.corner = None
         actions = self.sequencer.start(items, points, (self.north, self.east), first_seq, self._g.loop,
                                        self._g.init_point)
         self._apply_actions(t, actions)
@@ -491,6 +545,7 @@ class AutopilotCore:
         old.exit(self, t)
         if old.mode is Mode.AUTO and mode is not Mode.AUTO:
             self.goto_target = None
+            self.corner = None
         if old.is_autopilot_mode and not new.is_autopilot_mode:
             self.aim = (math.nan, math.nan)
             self.steer_leg = None

@@ -64,6 +64,14 @@ PARAMETERS: tuple[ParamSpec, ...] = (
     ParamSpec("TURN_CAPTURE", 20.0, 0.0, 120.0, "s",
               "For this long after a waypoint switch, while the boat closes the new leg at a steep "
               "angle, steer at least as hard as the arc that meets it tangentially; 0 = L2+ alone."),
+    ParamSpec("CORNER_PLAN", 1, 0, 1, "",
+              "1 = fly each corner of 10-150 deg by the least-crosstrack rudder plan of "
+              "autopilot/guidance/corner_table.py (a swing-out, hard over, a counter-steer; the leg "
+              "switch comes from the plan) when the boat tracks the leg steadily; otherwise, or with 0, "
+              "WP_ANTICIPATE and TURN_CAPTURE turn it.", integer=True),
+    ParamSpec("CORNER_LEAD", 2.0, 0.0, 10.0, "s",
+              "A planned corner starts this much earlier than its table says: the age of the position "
+              "estimate (GPS latency) plus the rudder's delay."),
     ParamSpec("MIS_END_ACTION", 0, 0, 1, "",
               "After the last waypoint: 0 = Hold, 1 = loop back to the first waypoint.",
               integer=True),

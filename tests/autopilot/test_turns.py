@@ -92,18 +92,20 @@ def fly_corner(turn_params):
 
 
 def test_turn_handling_meets_the_new_leg_without_the_wide_overshoot():
-    switch_handled, overshoot_handled = fly_corner({"WP_ANTICIPATE": 1, "TURN_CAPTURE": 20.0})
-    switch_firmware, overshoot_firmware = fly_corner({"WP_ANTICIPATE": 0, "TURN_CAPTURE": 0.0})
+    switch_handled, overshoot_handled = fly_corner({"CORNER_PLAN": 0, "WP_ANTICIPATE": 1, "TURN_CAPTURE": 20.0})
+    switch_firmware, overshoot_firmware = fly_corner({"CORNER_PLAN": 0, "WP_ANTICIPATE": 0, "TURN_CAPTURE": 0.0})
     # the firmware switches at 10 m from its (latency-delayed) position estimate, so nearer in truth
     assert switch_firmware < 10.0 < switch_handled
     assert overshoot_firmware > 5.0
     assert overshoot_handled < 2.5
 
 
-def test_short_zigzag_legs_are_each_reached_in_order():
-    # 30 m legs with 135 deg corners: the anticipated distance (about 16 m) is capped at half a leg,
-    # so no waypoint is skipped.
+@pytest.mark.parametrize("corner_plan", [0, 1])
+def test_short_zigzag_legs_are_each_reached_in_order(corner_plan):
+    # 30 m legs with 135 deg corners: the anticipated distance (about 16 m) is capped at half a leg, and
+    # a corner plan (about 19 m each side) overlaps the next one: no waypoint is skipped either way.
     lockstep, plant, frame = make(heading_deg=0.0)
+    assert lockstep.set_param("CORNER_PLAN", corner_plan).accepted
     assert lockstep.set_param("WP_ANTICIPATE", 1).accepted and lockstep.set_param("TURN_CAPTURE", 20.0).accepted
     points, course = [(0.0, 0.0), (100.0, 0.0)], 0.0
     for k in range(4):
@@ -114,3 +116,10 @@ def test_short_zigzag_legs_are_each_reached_in_order():
     assert lockstep.start_mission(1).accepted
     assert lockstep.run_until_true(lambda: lockstep.events_of(EventKind.MISSION_COMPLETE), timeout=400.0)
     assert [e.data["seq"] for e in lockstep.events_of(EventKind.WAYPOINT_REACHED)] == [1, 2, 3, 4, 5]
+
+
+def test_a_planned_corner_switches_late_and_lands_on_the_new_leg():
+    switch_planned, overshoot_planned = fly_corner({"CORNER_PLAN": 1})
+    switch_handled, _ = fly_corner({"CORNER_PLAN": 0, "WP_ANTICIPATE": 1, "TURN_CAPTURE": 20.0})
+    assert switch_planned < switch_handled
+    assert overshoot_planned < 1.5

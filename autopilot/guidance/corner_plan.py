@@ -1,0 +1,140 @@
+"""Planned corners: a rudder schedule that turns onto the next leg with the least crosstrack error.
+
+Measured as the thesis does (the error against the leg being steered, which jumps at the waypoint
+switch), the least-cost way round a corner is not the tangent arc: the boat starts well before the
+corner with a short swing-out away from the turn, switches legs late, goes hard over and finishes with
+a short counter-steer (`python -m evaluation.turn_bound` finds these per corner for the real rudder:
+0.08 s delay, 25.78 deg/s slew, +-45 deg). `corner_table.py` holds those plans by turn angle and speed,
+as plateaus the rudder ramps to at full rate and holds; this module picks the nearest, closes the
+heading exactly for the actual turn and speed, and says what to order at each moment. The hard-over
+hold ends on the measured heading rather than the clock, so the swell's yaw does not add up.
+
+Angles are + to port like the rudder orders (thesis eq. 3.3: positive rudder, turn to port); a table
+plan is for a turn to port and is mirrored for one to starboard.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from autopilot.guidance.corner_table import PLANS, SPEEDS_MPS, TURNS_DEG
+
+RUDDER_SLEW_RPS = math.radians(25.78)   # the rudder node's fixed stepper speed (thesis Fig. 3.4)
+MAX_PLANNED_TURN_DEG = TURNS_DEG[-1] + 2.5
+MIN_PLANNED_TURN_DEG = TURNS_DEG[0] - 2.5
+MAX_HOLD_EXTENSION_S = 5.0
+
+
+@dataclass(frozen=True, slots=True)
+class CornerPlan:
+    """One corner's rudder schedule, times from the moment the boat leaves the old line."""
+
+    departure_m: float      # start this far before the corner, along the old leg
+    landing_m: float        # back on the new line this far after the corner
+    switch_s: float         # switch to the new leg at this time
+    orders: tuple[tuple[float, float], ...]   # (time s, rudder order rad): order from then on
+    duration_s: float       # the rudder is back at 0 then: the plan is over
+    turn_rad: float         # the heading change it flies, + to port
+    closing: int            # the order whose hold (the hard-over) is ended by the heading, not the clock
+    after_closing_rad: float  # heading change (magnitude) the plan makes after that hold ends
+
+    def order_at(self, elapsed_s: float) -> float:
+        """The rudder order `elapsed_s` into the plan as timed (0 before and after it)."""
+        order = 0.0
+        for start, angle in self.orders:
+            if elapsed_s < start:
+                break
+            order = angle
+        return order if elapsed_s < self.duration_s else 0.0
+
+
+def _ramp_tan_integral(start: float, end: float) -> float:
+    """Integral of tan(delta) dt while the rudder slews from `start` to `end` at full rate."""
+    if start == end:
+        return 0.0
+    return (math.log(math.cos(start)) - math.log(math.cos(end))) / math.copysign(RUDDER_SLEW_RPS, end - start)
+
+
+def corner_plan(turn_rad: float, speed_mps: float, wheelbase_m: float) -> CornerPlan | None:
+    """The plan for a corner turning `turn_rad` (+ = to port) at `speed_mps`, or None for none in the table.
+
+    The nearest tabled plan (turn, then speed) is taken and its longest hold stretched or shortened so
+    the heading change matches this turn at this speed exactly.
+    """
+    turn_deg = math.degrees(abs(turn_rad))
+    if not MIN_PLANNED_TURN_DEG <= turn_deg <= MAX_PLANNED_TURN_DEG or not speed_mps > 0.0:
+        return None
+    turn_index = min(range(len(TURNS_DEG)), key=lambda k: abs(TURNS_DEG[k] - turn_deg))
+    speed_index = min(range(len(SPEEDS_MPS)), key=lambda k: abs(SPEEDS_MPS[k] - speed_mps))
+    departure_m, landing_m, switch_s, plateaus = PLANS[speed_index][turn_index]
+    return plan_from_plateaus(tuple((math.radians(angle), hold) for angle, hold in plateaus), turn_rad, speed_mps,
+                              wheelbase_m, departure_m, landing_m, switch_s)
+
+
+def plan_from_plateaus(plateaus: tuple[tuple[float, float], ...], turn_rad: float, speed_mps: float,
+                       wheelbase_m: float, departure_m: float, landing_m: float, switch_s: float) -> CornerPlan | None:
+    """A port-turn plan's (angle rad, hold s) plateaus as orders for this turn, its heading closed."""
+    angles = [angle for angle, _hold in plateaus]
+    holds = [hold for _angle, hold in plateaus]
+    gain = speed_mps / wheelbase_m
+    heading = 0.0
+    previous = 0.0
+    for angle, hold in zip(angles, holds):
+        heading += gain * (_ramp_tan_integral(previous, angle) + math.tan(angle) * hold)
+        previous = angle
+    heading += gain * _ramp_tan_integral(previous, 0.0)
+    longest = max(range(len(angles)), key=lambda k: abs(angles[k]))
+    holds[longest] += (abs(turn_rad) - heading) / (gain * math.tan(angles[longest]))
+    if holds[longest] < 0.0:
+        return None
+    after = gain * (sum(_ramp_tan_integral(a, b) for a, b in zip(angles[longest:], [*angles[longest + 1:], 0.0]))
+                    + sum(math.tan(a) * h for a, h in zip(angles[longest + 1:], holds[longest + 1:])))
+    side = 1.0 if turn_rad > 0.0 else -1.0
+    orders, t, previous = [], 0.0, 0.0
+    for angle, hold in zip(angles, holds):
+        orders.append((t, side * angle))
+        t += abs(angle - previous) / RUDDER_SLEW_RPS + hold
+        previous = angle
+    orders.append((t, 0.0))
+    duration = t + abs(previous) / RUDDER_SLEW_RPS
+    return CornerPlan(departure_m, landing_m, switch_s, tuple(orders), duration, side * abs(turn_rad), longest, after)
+
+
+Leg = tuple[float, float, float, float]   # (from north, from east, to north, to east)
+
+
+class CornerManoeuvre:
+    """A corner plan being flown: the rudder order now, and when to switch legs.
+
+    The clock times the plan except the hard-over hold, which ends when the heading has turned as far
+    as the plan still needs to finish on the new leg: the swell's yaw would otherwise add up over the
+    hold (up to MAX_HOLD_EXTENSION_S longer than planned).
+    """
+
+    def __init__(self, plan: CornerPlan, start_t: float, old_leg: Leg, new_leg: Leg) -> None:
+        self.plan, self.start_t = plan, start_t
+        self.old_leg, self.new_leg = old_leg, new_leg
+        self.course_in = math.atan2(old_leg[3] - old_leg[1], old_leg[2] - old_leg[0])
+        self.switched = False
+        self.shift: float | None = None   # how much later than planned the hard-over hold ended
+
+    def step(self, t: float, leg: Leg, heading: float) -> tuple[float | None, bool]:
+        """(rudder order, switch legs now) for the boat's `heading` (rad from north). The order is None
+        once the plan is over, or when the leg followed is no longer the one the plan expects."""
+        plan, elapsed = self.plan, t - self.start_t
+        if leg != (self.new_leg if self.switched else self.old_leg) or \
+                (self.shift is not None and elapsed >= plan.duration_s + self.shift):
+            return None, False
+        switch = not self.switched and elapsed >= plan.switch_s
+        self.switched = self.switched or switch
+        hold_start, hold_angle = plan.orders[plan.closing]
+        planned_end = plan.orders[plan.closing + 1][0]
+        if self.shift is None and elapsed >= hold_start + abs(hold_angle) / RUDDER_SLEW_RPS:
+            turned = -math.copysign(1.0, plan.turn_rad) * math.remainder(heading - self.course_in, math.tau)
+            no_heading = turned != turned and elapsed >= planned_end   # no IMU: the clock alone
+            if turned >= abs(plan.turn_rad) - plan.after_closing_rad or no_heading or \
+                    elapsed >= planned_end + MAX_HOLD_EXTENSION_S:
+                self.shift = elapsed - planned_end
+        if self.shift is None:
+            return (plan.order_at(elapsed) if elapsed < planned_end else hold_angle), switch
+        return plan.order_at(elapsed - self.shift if elapsed - self.shift >= planned_end else planned_end), switch
