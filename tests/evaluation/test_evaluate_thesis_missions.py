@@ -1,12 +1,15 @@
-"""The thesis' path-following claim in calm water, on the full trapezoid and bowtie missions in lockstep SITL.
+"""The thesis' path-following claim on the full trapezoid and bowtie missions in lockstep SITL.
 
-Targets of issue 6: after the initial acquisition |mean| <= 0.1 m and std <= 0.3 m, and every waypoint
-reached. Measured with the thesis' rule (only the mission's first acquisition left out) the switch
-transients alone give std of about 1 m (trapezoid) and 1.8 m (bowtie): the boat switches 10 m before a
-corner, so each new leg starts metres off its line, and the turn overshoots to the outside by up to 8 m
-before the boat settles on it (between turns the error is a few centimetres). That target is kept below
-as a strict xfail, so the suite says so the day it is met. These two runs take about 10-20 s each on two cores; the long survey missions are smoke-tested
-over a shortened horizon in test_cli.py.
+Targets of issue 6, measured with the thesis' rule (the error against the leg being steered, only the
+mission's first acquisition left out, so the waypoint transitions count): in calm water |mean| <= 0.1 m
+and std <= 0.3 m; at the Beaufort 2-4 presets std <= 1.1 m (Table 5.1's worst) with >= 95 % within
+2.0 m; every waypoint reached.
+
+The corners decide it: with the planned corners (`autopilot/guidance/corner_plan.py`) calm water gives
+std 0.13 m (trapezoid) / 0.24 m (bowtie); L2+ alone gave 1.01 / 1.77 m. Calm runs are deterministic; the
+sea-state runs use seed 1. Over seeds 1-3 (issue 6 note) every figure holds except the trapezoid at
+Beaufort 4 on seed 3, 93.8 % within 2 m, from the swell on its long legs rather than the corners.
+Each run takes 5-15 s.
 """
 import math
 
@@ -25,19 +28,10 @@ def test_every_waypoint_is_reached_and_the_mission_completes(calm_run):
     assert calm_run["completed"] is True
 
 
-@pytest.mark.xfail(strict=True, reason="switch transients: std ~1.0 m trapezoid, ~1.8 m bowtie (issue 6 note)")
 def test_calm_water_crosstrack_meets_the_targets(calm_run):
     assert math.isfinite(calm_run["acquired_s"])
     assert abs(calm_run["crosstrack.mean"]) <= 0.1
     assert calm_run["crosstrack.std"] <= 0.3
-
-
-
-def test_calm_water_crosstrack_does_not_regress(calm_run):
-    """Guard on today's figures (trapezoid mean -0.16 m, std 1.01 m; bowtie 0.19 m, 1.77 m), until the
-    target above is met. Table 5.1 at sea had std 0.82-1.02 m with transitions included."""
-    assert abs(calm_run["crosstrack.mean"]) <= 0.2
-    assert calm_run["crosstrack.std"] <= {"trapezoid": 1.05, "bowtie": 1.85}[calm_run["mission"]]
 
 
 def test_the_run_reports_what_it_cost(calm_run):
@@ -46,3 +40,16 @@ def test_the_run_reports_what_it_cost(calm_run):
     assert calm_run["distance_m"] == pytest.approx(expected, rel=0.1)
     assert calm_run["energy_wh"] > 0.0
     assert calm_run["duration_s"] > 0.0
+
+
+@pytest.fixture(scope="module", params=[(mission, sea) for sea in ("beaufort2", "beaufort4")
+                                        for mission in ("trapezoid", "bowtie")], ids="-".join)
+def sea_run(request):
+    mission, sea_state = request.param
+    return evaluate(EvaluationSpec(mission=mission, sea_state=sea_state, seed=1)).summary()
+
+
+def test_sea_state_crosstrack_meets_the_thesis_figures(sea_run):
+    assert sea_run["waypoints_reached"] == sea_run["waypoints_total"]
+    assert sea_run["crosstrack.std"] <= 1.1
+    assert sea_run["crosstrack.within_2m"] >= 0.95
