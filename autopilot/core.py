@@ -350,14 +350,14 @@ class AutopilotCore:
         both legs have room for it; otherwise the corner is turned by anticipation and capture.
         """
         g = self._g
-        following = self.sequencer.following_waypoint() if g.corner_plans else None
-        if following is None or not self.position_fix:
-            return None, False
         wp0_n, wp0_e, wp1_n, wp1_e = leg
         length = math.hypot(wp1_n - wp0_n, wp1_e - wp0_e)
+        if not g.corner_plans or not self.position_fix or length < CORNER_MARGIN_M:
+            return None, False
         t_n, t_e = (wp1_n - wp0_n) / length, (wp1_e - wp0_e) / length
         to_go = (wp1_n - self.north) * t_n + (wp1_e - self.east) * t_e - self.ground_speed * g.corner_lead
-        if to_go > CORNER_LOOKOUT_M:
+        following = self.sequencer.following_waypoint() if to_go <= CORNER_LOOKOUT_M else None
+        if following is None:
             return None, False
         course_in = math.atan2(t_e, t_n)
         course_out = math.atan2(following[1] - wp1_e, following[0] - wp1_n)

@@ -4,9 +4,14 @@ import math
 import pytest
 
 from autopilot.guidance import corner_table
-from autopilot.guidance.corner_plan import corner_plan
+from autopilot.guidance.corner_plan import RUDDER_SLEW_RPS, corner_plan
 from evaluation.corner_plans import SPEEDS_MPS, TURNS_DEG, switch_time, table_row
+from sim.rudder import SLEW_RATE_RPS
 from sim.vessel import WHEELBASE_M
+
+
+def test_the_autopilot_plans_for_the_rudder_the_plant_models():
+    assert RUDDER_SLEW_RPS == SLEW_RATE_RPS
 
 
 def test_the_table_covers_the_generated_grid():
