@@ -37,6 +37,7 @@ class CornerPlan:
     turn_rad: float         # the heading change it flies, + to port
     closing: int            # the order whose hold (the hard-over) is ended by the heading, not the clock
     after_closing_rad: float  # heading change (magnitude) the plan makes after that hold ends
+    hold_from_s: float      # the rudder reaches the hard-over then; the next order ends the hold as timed
 
     def order_at(self, elapsed_s: float) -> float:
         """The rudder order `elapsed_s` into the plan as timed (0 before and after it)."""
@@ -90,14 +91,17 @@ def plan_from_plateaus(plateaus: tuple[tuple[float, float], ...], turn_rad: floa
     after = gain * (sum(_ramp_tan_integral(a, b) for a, b in zip(angles[longest:], [*angles[longest + 1:], 0.0]))
                     + sum(math.tan(a) * h for a, h in zip(angles[longest + 1:], holds[longest + 1:])))
     side = 1.0 if turn_rad > 0.0 else -1.0
-    orders, t, previous = [], 0.0, 0.0
-    for angle, hold in zip(angles, holds):
+    orders, t, previous, hold_from = [], 0.0, 0.0, 0.0
+    for k, (angle, hold) in enumerate(zip(angles, holds)):
         orders.append((t, side * angle))
-        t += abs(angle - previous) / RUDDER_SLEW_RPS + hold
+        t += abs(angle - previous) / RUDDER_SLEW_RPS
+        hold_from = t if k == longest else hold_from
+        t += hold
         previous = angle
     orders.append((t, 0.0))
     duration = t + abs(previous) / RUDDER_SLEW_RPS
-    return CornerPlan(departure_m, landing_m, switch_s, tuple(orders), duration, side * abs(turn_rad), longest, after)
+    return CornerPlan(departure_m, landing_m, switch_s, tuple(orders), duration, side * abs(turn_rad), longest, after,
+                      hold_from)
 
 
 Leg = tuple[float, float, float, float]   # (from north, from east, to north, to east)
@@ -108,7 +112,8 @@ class CornerManoeuvre:
 
     The clock times the plan except the hard-over hold, which ends when the heading has turned as far
     as the plan still needs to finish on the new leg: the swell's yaw would otherwise add up over the
-    hold (up to MAX_HOLD_EXTENSION_S longer than planned).
+    hold (up to MAX_HOLD_EXTENSION_S longer than planned). What comes after the hold, the leg switch
+    included when it is planned after it, moves with the hold's end.
     """
 
     def __init__(self, plan: CornerPlan, start_t: float, old_leg: Leg, new_leg: Leg) -> None:
@@ -122,19 +127,18 @@ class CornerManoeuvre:
         """(rudder order, switch legs now) for the boat's `heading` (rad from north). The order is None
         once the plan is over, or when the leg followed is no longer the one the plan expects."""
         plan, elapsed = self.plan, t - self.start_t
-        if leg != (self.new_leg if self.switched else self.old_leg) or \
-                (self.shift is not None and elapsed >= plan.duration_s + self.shift):
-            return None, False
-        switch = not self.switched and elapsed >= plan.switch_s
-        self.switched = self.switched or switch
-        hold_start, hold_angle = plan.orders[plan.closing]
+        hold_angle = plan.orders[plan.closing][1]
         planned_end = plan.orders[plan.closing + 1][0]
-        if self.shift is None and elapsed >= hold_start + abs(hold_angle) / RUDDER_SLEW_RPS:
+        if self.shift is None and elapsed >= plan.hold_from_s:
             turned = -math.copysign(1.0, plan.turn_rad) * math.remainder(heading - self.course_in, math.tau)
             no_heading = turned != turned and elapsed >= planned_end   # no IMU: the clock alone
             if turned >= abs(plan.turn_rad) - plan.after_closing_rad or no_heading or \
                     elapsed >= planned_end + MAX_HOLD_EXTENSION_S:
                 self.shift = elapsed - planned_end
-        if self.shift is None:
-            return (plan.order_at(elapsed) if elapsed < planned_end else hold_angle), switch
-        return plan.order_at(elapsed - self.shift if elapsed - self.shift >= planned_end else planned_end), switch
+        holding = self.shift is None and elapsed >= planned_end
+        plan_time = (min(elapsed, planned_end) if self.shift is None else elapsed - self.shift)
+        if leg != (self.new_leg if self.switched else self.old_leg) or plan_time >= plan.duration_s:
+            return None, False
+        switch = not self.switched and plan_time >= plan.switch_s
+        self.switched = self.switched or switch
+        return (hold_angle if holding else plan.order_at(plan_time)), switch

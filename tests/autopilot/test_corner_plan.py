@@ -80,8 +80,11 @@ def test_the_leg_switches_once_at_the_planned_time_and_the_plan_ends():
 
 def test_the_hard_over_ends_on_the_heading_not_the_clock():
     plan = manoeuvre().plan
-    hold_start, hold = plan.orders[plan.closing]
-    in_hold = hold_start + abs(hold) / RUDDER_SLEW_RPS + 0.1
+    hold = plan.orders[plan.closing][1]
+    in_hold = plan.hold_from_s + 0.1
+    assert plan.hold_from_s == pytest.approx(plan.orders[plan.closing][0] + abs(hold - plan.orders[plan.closing - 1][1])
+                                             / RUDDER_SLEW_RPS)   # ramped from the swing-out
+    assert manoeuvre().step(10.0 + plan.hold_from_s - 0.1, OLD, -math.radians(90.0))[0] == hold  # still ramping
     planned_end = plan.orders[plan.closing + 1][0]
     done = math.radians(90.0) - plan.after_closing_rad   # heading west of north is negative
     early = manoeuvre()
