@@ -22,7 +22,7 @@ from autopilot.estimation.imu_filter import LowPass, euler_rates, low_pass_alpha
 from autopilot.estimation.lever_arm import LeverArm
 from autopilot.estimation.local_frame import LocalFrame
 from autopilot.guidance.l2plus import aim_point, lateral_acceleration
-from autopilot.guidance.corner_plan import CornerManoeuvre, corner_plan
+from autopilot.guidance.corner_plan import LEG_MARGIN_M, CornerManoeuvre, corner_plan
 from autopilot.guidance.rudder import rudder_command
 from autopilot.guidance.turns import (anticipated_switch_distance, capture_acceleration, heading_change,
                                       min_turn_radius)
@@ -43,10 +43,9 @@ NOMINAL_DT = 0.01
 # once), which adds at most 0.05 s to each documented detection time.
 HEALTH_PERIOD_S = 0.05
 MAX_DT = 0.1        # a longer gap (a stalled shell) is integrated as this, not extrapolated blindly
-# Planned corners (guidance/corner_plan.py) are looked up within this distance of the corner, need this
-# much more of both legs than the plan covers, and start only from steady tracking.
+# Planned corners (guidance/corner_plan.py) are looked up within this distance of the corner and start
+# only from steady tracking.
 CORNER_LOOKOUT_M = 40.0
-CORNER_MARGIN_M = 5.0
 CORNER_MAX_OFFSET_M = 2.0
 CORNER_MAX_COURSE_OFFSET = math.radians(15.0)
 _OUTLIERS = frozenset({FixVerdict.SLEW, FixVerdict.ZERO, FixVerdict.OUT_OF_RANGE})
@@ -352,7 +351,7 @@ class AutopilotCore:
         g = self._g
         wp0_n, wp0_e, wp1_n, wp1_e = leg
         length = math.hypot(wp1_n - wp0_n, wp1_e - wp0_e)
-        if not g.corner_plans or not self.position_fix or length < CORNER_MARGIN_M:
+        if not g.corner_plans or not self.position_fix or length < LEG_MARGIN_M:
             return None, False
         t_n, t_e = (wp1_n - wp0_n) / length, (wp1_e - wp0_e) / length
         to_go = (wp1_n - self.north) * t_n + (wp1_e - self.east) * t_e - self.ground_speed * g.corner_lead
@@ -362,8 +361,7 @@ class AutopilotCore:
         course_in = math.atan2(t_e, t_n)
         course_out = math.atan2(following[1] - wp1_e, following[0] - wp1_n)
         plan = corner_plan(-math.remainder(course_out - course_in, math.tau), self.ground_speed, g.wheelbase)
-        if plan is None or plan.departure_m > length - CORNER_MARGIN_M or \
-                plan.landing_m > math.hypot(following[0] - wp1_n, following[1] - wp1_e) - CORNER_MARGIN_M:
+        if plan is None or not plan.fits(length, math.hypot(following[0] - wp1_n, following[1] - wp1_e)):
             return None, False
         if to_go > plan.departure_m:
             return None, True

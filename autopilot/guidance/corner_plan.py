@@ -23,6 +23,7 @@ RUDDER_SLEW_RPS = math.radians(25.78)   # the rudder node's fixed stepper speed 
 MAX_PLANNED_TURN_DEG = TURNS_DEG[-1] + 2.5
 MIN_PLANNED_TURN_DEG = TURNS_DEG[0] - 2.5
 MAX_HOLD_EXTENSION_S = 5.0
+LEG_MARGIN_M = 5.0   # a plan needs this much more of both legs than it covers
 
 
 @dataclass(frozen=True, slots=True)
@@ -38,6 +39,10 @@ class CornerPlan:
     closing: int            # the order whose hold (the hard-over) is ended by the heading, not the clock
     after_closing_rad: float  # heading change (magnitude) the plan makes after that hold ends
     hold_from_s: float      # the rudder reaches the hard-over then; the next order ends the hold as timed
+
+    def fits(self, incoming_m: float, outgoing_m: float) -> bool:
+        """Whether legs this long leave room for the plan: it starts and lands inside them."""
+        return self.departure_m <= incoming_m - LEG_MARGIN_M and self.landing_m <= outgoing_m - LEG_MARGIN_M
 
     def order_at(self, elapsed_s: float) -> float:
         """The rudder order `elapsed_s` into the plan as timed (0 before and after it)."""
