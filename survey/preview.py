@@ -1,10 +1,11 @@
 """Mission preview: path length, turns, time and energy at a water speed, and warnings the boat's
 geometry implies, plus a PNG map. Energy comes from the thesis ch. 6 power model (`sim.power`).
 
-Turn limit: the rudder's 45 degrees on the bicycle model's fitted wheelbase (thesis §3.2.1, L =
-5.8789 m) gives a minimum turn radius R = L / tan(45 deg). The boat starts a turn when it enters
-the switch radius r of a waypoint, so a deflection theta needs R * tan(theta / 2) <= r to be
-flown without overshooting the next leg; sharper turns get a warning.
+Turns: the autopilot flies a corner by a planned rudder schedule (`autopilot.guidance.corner_plan`)
+when the turn is in its table and both legs have room for the plan. Otherwise the boat starts the
+turn at the switch radius r: the rudder's 45 degrees on the bicycle model's fitted wheelbase (thesis
+§3.2.1, L = 5.8789 m) give a minimum turn radius R = L / tan(45 deg), so a deflection theta needs
+R * tan(theta / 2) <= r to be flown without overshooting the next leg; sharper turns get a warning.
 """
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ import math
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+from autopilot.guidance.corner_plan import corner_plan
 from sim.power import PowerConfig, mission_energy_budget
 from survey import geodesy
 from survey.model import Mission, MissionError
@@ -117,6 +119,9 @@ def preview_mission(
     for incoming, outgoing in zip(legs, legs[1:]):
         turn = _deflection(incoming, outgoing)
         deflections.append(turn)
+        plan = corner_plan(math.radians(turn), water_speed_mps, WHEELBASE_M)
+        if plan is not None and plan.fits(incoming.length_m, outgoing.length_m):
+            continue   # flown by a planned corner
         if turn > limit_deg:
             warnings.append(
                 f"the turn at waypoint {outgoing.start_index + 1} is {turn:.0f} deg, sharper than the {limit_deg:.0f} deg "

@@ -226,3 +226,15 @@ def test_plot_writes_a_png(tmp_path, mission):
     path = tmp_path / "map.png"
     plot_mission(mission, path)
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and path.stat().st_size > 5000
+
+
+def test_a_corner_the_autopilot_plans_gets_no_overshoot_warning():
+    # 127 deg to port: past the 119 deg a 10 m switch radius allows, but a planned corner flies it when
+    # both legs leave room for the plan (about 17 m before the corner and 17 m after).
+    turn = math.radians(180.0 - 53.13)
+    corner = (0.0, 300.0)
+    after = (corner[0] + 300.0 * math.sin(turn), corner[1] + 300.0 * math.cos(turn))
+    long_legs = mission_from_offsets([(0.0, 0.0), corner, after])
+    assert not any("turn at" in w for w in preview_mission(long_legs, 1.45).warnings)
+    short_first = mission_from_offsets([(0.0, 288.0), corner, after])
+    assert any("turn at waypoint 2 is 127 deg" in w for w in preview_mission(short_first, 1.45).warnings)
