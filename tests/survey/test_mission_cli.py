@@ -62,10 +62,19 @@ def test_preview_prints_figures_json_and_map(capsys, tmp_path):
 
 
 def test_preview_warnings_are_printed(capsys, tmp_path):
+    # out and back twice: three 180 deg turns, beyond any planned corner
+    path = tmp_path / "out_and_back.waypoints"
+    run(capsys, "pattern", "out-and-back", "--length", "300", "--repeats", "2", "-o", str(path))
+    code, out, _ = run(capsys, "preview", str(path))
+    assert code == 0 and out.count("warning: the turn at waypoint") == 3
+
+
+def test_the_thesis_bowtie_previews_without_turn_warnings(capsys, tmp_path):
+    # its 135 deg corners are flown by planned corners
     path = tmp_path / "bow.waypoints"
     run(capsys, "pattern", "bowtie", "-o", str(path))
     code, out, _ = run(capsys, "preview", str(path))
-    assert code == 0 and out.count("warning: the turn at waypoint") == 2
+    assert code == 0 and "warning: the turn at waypoint" not in out
 
 
 @pytest.mark.parametrize(
