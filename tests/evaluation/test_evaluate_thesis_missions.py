@@ -7,9 +7,9 @@ and std <= 0.3 m; at the Beaufort 2-4 presets std <= 1.1 m (Table 5.1's worst) w
 
 The corners decide it: with the planned corners (`autopilot/guidance/corner_plan.py`) calm water gives
 std 0.13 m (trapezoid) / 0.24 m (bowtie); L2+ alone gave 1.01 / 1.77 m. Calm runs are deterministic; the
-sea-state runs use seed 1. Over seeds 1-3 (issue 6 note) every figure holds except the trapezoid at
-Beaufort 4 on seed 3, 93.8 % within 2 m, from the swell on its long legs rather than the corners.
-Each run takes 5-15 s.
+sea-state runs use seed 1 (the seed these tests always used). Over seeds 0-7 (issue 6 note) Beaufort 2
+holds on every seed; at Beaufort 4 the within-2 m fraction is 91.4-98.7 % and falls below 95 % on 3 of
+8 seeds per mission, from the swell on the straight legs rather than the corners. Each run takes 5-15 s.
 """
 import math
 
