@@ -25,7 +25,7 @@ from autopilot.guidance.l2plus import aim_point, lateral_acceleration
 from autopilot.guidance.corner_plan import LEG_MARGIN_M, CornerManoeuvre, corner_plan
 from autopilot.guidance.rudder import rudder_command
 from autopilot.guidance.turns import (anticipated_switch_distance, capture_acceleration, heading_change,
-                                      min_turn_radius)
+                                      min_turn_radius, port_turn)
 from autopilot.guidance.speed import SpeedController
 from autopilot.health.faults import ANY_MODE_TRIGGERS, FaultMonitor, HealthLimits
 from autopilot.mission.sequencer import Action, ActionKind, MissionSequencer
@@ -167,7 +167,7 @@ class AutopilotCore:
         if t >= self._next_health_t:
             self._next_health_t = t + HEALTH_PERIOD_S
             self._check_health(t)
-        rc_manual = t - self.sensors.rc_manual_t <= self._g.limits.node_timeout   # sensors.rc_manual(t, ...)
+        rc_manual = self.sensors.rc_manual(t, self._g.limits.node_timeout)
         if rc_manual != self.rc_override:
             self._change_rc_override(t, rc_manual)
         demand = self.mode.update(self, t)
@@ -322,7 +322,7 @@ class AutopilotCore:
         leg = self.sequencer.leg()
         wp0_n, wp0_e, wp1_n, wp1_e = leg
         demand = self._steer(wp0_n, wp0_e, wp1_n, wp1_e, capture=t < self.capture_until)
-        switch_distance = self._switch_distance(wp0_n, wp0_e, wp1_n, wp1_e)
+        switch_distance: float | None = None   # None: by distance to the waypoint
         if self.corner is None:
             self.corner, wait = self._plan_corner(t, leg)
             if wait:
@@ -334,6 +334,8 @@ class AutopilotCore:
             else:
                 demand = Demand(rudder, demand.throttle)
                 switch_distance = math.inf if switch else 0.0
+        if switch_distance is None:
+            switch_distance = self._switch_distance(wp0_n, wp0_e, wp1_n, wp1_e)
         actions = self.sequencer.update(self.north, self.east, switch_distance, self._g.loop)
         if actions:
             if any(action.kind is ActionKind.REACHED for action in actions):
@@ -358,14 +360,12 @@ class AutopilotCore:
         following = self.sequencer.following_waypoint() if to_go <= CORNER_LOOKOUT_M else None
         if following is None:
             return None, False
-        course_in = math.atan2(t_e, t_n)
-        course_out = math.atan2(following[1] - wp1_e, following[0] - wp1_n)
-        plan = corner_plan(-math.remainder(course_out - course_in, math.tau), self.ground_speed, g.wheelbase)
+        plan = corner_plan(port_turn((wp0_n, wp0_e), (wp1_n, wp1_e), following), self.ground_speed, g.wheelbase)
         if plan is None or not plan.fits(length, math.hypot(following[0] - wp1_n, following[1] - wp1_e)):
             return None, False
         if to_go > plan.departure_m:
             return None, True
-        course_offset = math.remainder(math.atan2(self.v_east, self.v_north) - course_in, math.tau)
+        course_offset = math.remainder(math.atan2(self.v_east, self.v_north) - math.atan2(t_e, t_n), math.tau)
         if abs(self.crosstrack) > CORNER_MAX_OFFSET_M or abs(course_offset) > CORNER_MAX_COURSE_OFFSET:
             return None, False
         return CornerManoeuvre(plan, t, leg, (wp1_n, wp1_e, following[0], following[1])), False

@@ -83,18 +83,15 @@ def plan_from_plateaus(plateaus: tuple[tuple[float, float], ...], turn_rad: floa
     angles = [angle for angle, _hold in plateaus]
     holds = [hold for _angle, hold in plateaus]
     gain = speed_mps / wheelbase_m
-    heading = 0.0
-    previous = 0.0
-    for angle, hold in zip(angles, holds):
-        heading += gain * (_ramp_tan_integral(previous, angle) + math.tan(angle) * hold)
-        previous = angle
-    heading += gain * _ramp_tan_integral(previous, 0.0)
+    # heading turned by each plateau: the ramp onto it, then its hold; and by the last ramp back to 0
+    turned = [gain * (_ramp_tan_integral(previous, angle) + math.tan(angle) * hold)
+              for previous, angle, hold in zip([0.0, *angles[:-1]], angles, holds)]
+    back_to_centre = gain * _ramp_tan_integral(angles[-1], 0.0)
     longest = max(range(len(angles)), key=lambda k: abs(angles[k]))
-    holds[longest] += (abs(turn_rad) - heading) / (gain * math.tan(angles[longest]))
+    holds[longest] += (abs(turn_rad) - sum(turned) - back_to_centre) / (gain * math.tan(angles[longest]))
     if holds[longest] < 0.0:
         return None
-    after = gain * (sum(_ramp_tan_integral(a, b) for a, b in zip(angles[longest:], [*angles[longest + 1:], 0.0]))
-                    + sum(math.tan(a) * h for a, h in zip(angles[longest + 1:], holds[longest + 1:])))
+    after = sum(turned[longest + 1:]) + back_to_centre
     side = 1.0 if turn_rad > 0.0 else -1.0
     orders, t, previous, hold_from = [], 0.0, 0.0, 0.0
     for k, (angle, hold) in enumerate(zip(angles, holds)):

@@ -30,11 +30,16 @@ def min_turn_radius(wheelbase: float, max_rudder: float) -> float:
     return wheelbase / math.tan(max_rudder)
 
 
-def heading_change(wp0: tuple[float, float], wp1: tuple[float, float], wp2: tuple[float, float]) -> float:
-    """The unsigned change of course (rad, 0..pi) at wp1 from leg wp0->wp1 to leg wp1->wp2."""
+def port_turn(wp0: tuple[float, float], wp1: tuple[float, float], wp2: tuple[float, float]) -> float:
+    """The change of course (rad, -pi..pi, + to port) at wp1 from leg wp0->wp1 to leg wp1->wp2."""
     course_in = math.atan2(wp1[1] - wp0[1], wp1[0] - wp0[0])
     course_out = math.atan2(wp2[1] - wp1[1], wp2[0] - wp1[0])
-    return abs(math.remainder(course_out - course_in, math.tau))
+    return -math.remainder(course_out - course_in, math.tau)
+
+
+def heading_change(wp0: tuple[float, float], wp1: tuple[float, float], wp2: tuple[float, float]) -> float:
+    """The unsigned change of course (rad, 0..pi) at wp1 from leg wp0->wp1 to leg wp1->wp2."""
+    return abs(port_turn(wp0, wp1, wp2))
 
 
 def anticipated_switch_distance(turn: float, ground_speed: float, radius: float, lead_s: float) -> float:

@@ -304,8 +304,7 @@ class SensorState:
         return status.errors if status is not None and t - status.t <= timeout else 0
 
     def rc_manual(self, t: float, timeout: float) -> bool:
-        """The RC node says its transmitter is connected with the switch in manual (it drives). The
-        core asks every step, as `t - rc_manual_t <= timeout`, without this call."""
+        """The RC node says its transmitter is connected with the switch in manual (it drives)."""
         return t - self.rc_manual_t <= timeout
 
     def estop_seen(self, t: float, timeout: float) -> bool:
