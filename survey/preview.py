@@ -15,13 +15,14 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from autopilot.guidance.corner_plan import corner_plan
+from autopilot.guidance.turns import min_turn_radius
 from sim.power import PowerConfig, mission_energy_budget
 from survey import geodesy
 from survey.model import Mission, MissionError
 
 WHEELBASE_M = 5.8789  # thesis §3.2.1, least-squares fit
 MAX_RUDDER_DEG = 45.0  # thesis §2.2
-MIN_TURN_RADIUS_M = WHEELBASE_M / math.tan(math.radians(MAX_RUDDER_DEG))
+MIN_TURN_RADIUS_M = min_turn_radius(WHEELBASE_M, math.radians(MAX_RUDDER_DEG))
 DEFAULT_SWITCH_RADIUS_M = 10.0  # L2+_SwitchDist default (firmware parameter table)
 TURN_THRESHOLD_DEG = 1.0  # heading changes below this are a straight line, not a turn
 
