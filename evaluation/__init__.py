@@ -1,7 +1,7 @@
 """Thesis results in simulation (issue 6): lockstep evaluation, the datalogger, replay, sweeps, benchmarks.
 
     seaslug evaluate --mission trapezoid --json out.json --plots plots/   # or bowtie, algal_bloom, front_detection
-    seaslug evaluate --mission survey.plan --sea-state beaufort2 --current 0.2,0 --seed 3 --param L2_TSTAR=10
+    seaslug evaluate --mission survey.plan --sea-state beaufort2 --current 0.2 0 --seed 3 --param L2_TSTAR=10
     seaslug replay LOG.tlog --param YAW_RATE_K=0.6                        # open loop, rudder difference + plot
     seaslug sweep --grid sea_state=calm,beaufort2 --grid L2_TSTAR=8,12,16 --out sweep.parquet
     seaslug bench

@@ -24,14 +24,6 @@ def param_assignment(text: str) -> tuple[str, float]:
     return name, _number(value.strip(), name)
 
 
-def current_vector(text: str) -> tuple[float, float]:
-    """N,E in m/s, e.g. 0.2,-0.1."""
-    parts = text.split(",")
-    if len(parts) != 2:
-        raise argparse.ArgumentTypeError(f"expected N,E in m/s, got {text!r}")
-    return _number(parts[0], "current north"), _number(parts[1], "current east")
-
-
 def positive_seconds(text: str) -> float:
     value = _number(text, "seconds")
     if value <= 0:

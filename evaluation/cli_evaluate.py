@@ -7,20 +7,20 @@ import math
 import sys
 from pathlib import Path
 
-from evaluation.arguments import current_vector, param_assignment, positive_seconds
+from evaluation.arguments import param_assignment, positive_seconds
 from evaluation.runner import EvaluationError, EvaluationSpec, evaluate
 from survey.model import MissionError
 from survey.thesis_missions import THESIS_MISSION_NAMES
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
+    from sim.cli import add_current_argument
     from sim.environment import SEA_STATES
 
     parser.add_argument("--mission", default="trapezoid",
                         help=f"{', '.join(THESIS_MISSION_NAMES)}, or a .plan/.waypoints/.csv file (default trapezoid)")
     parser.add_argument("--sea-state", default="calm", choices=sorted(SEA_STATES), help="plant sea-state preset")
-    parser.add_argument("--current", type=current_vector, default=(0.0, 0.0), metavar="N,E",
-                        help="constant water current in m/s, north and east (default 0,0)")
+    add_current_argument(parser)
     parser.add_argument("--seed", type=int, default=0, help="seed of the plant's disturbances and noise")
     parser.add_argument("--param", type=param_assignment, action="append", default=[], metavar="NAME=VALUE",
                         help="set an autopilot parameter before the run (repeatable)")

@@ -11,14 +11,17 @@ import sys
 from pathlib import Path
 
 from evaluation.arguments import positive_seconds
-from evaluation.sweep import SweepError, grid_conditions, parse_axis, parse_range, run_sweep, sampled_conditions
+from evaluation.sweep import SweepError, check_conditions, grid_conditions, parse_axis, parse_range, run_sweep, sampled_conditions
 
 MAX_LOCAL_WORKERS = 2  # this project's machines have two cores
 MAX_SERIES = 8         # more values of the second axis than this are drawn as one series
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
+    from sim.cli import add_current_argument
+
     parser.add_argument("--mission", default="trapezoid", help="mission of every run unless an axis sets it")
+    add_current_argument(parser)
     parser.add_argument("--grid", action="append", default=[], metavar="AXIS=V1,V2,...",
                         help="grid axis: mission, sea_state, current_n, current_e, seed or a PARAMETER (repeatable)")
     parser.add_argument("--random", type=int, default=None, metavar="N", help="draw N random conditions instead")
@@ -102,15 +105,16 @@ def run(args: argparse.Namespace) -> int:
 
     from evaluation.runner import EvaluationSpec
 
+    base = EvaluationSpec(mission=args.mission, current_ne=tuple(args.current), horizon_s=args.horizon)
     try:
         conditions = conditions_from_args(args)
+        check_conditions(base, conditions)
     except SweepError as exc:
         print(f"seaslug sweep: {exc}", file=sys.stderr)
         return 2
     if args.scheduler is None and not 1 <= args.workers <= MAX_LOCAL_WORKERS:
         print(f"seaslug sweep: --workers must be 1..{MAX_LOCAL_WORKERS}", file=sys.stderr)
         return 2
-    base = EvaluationSpec(mission=args.mission, horizon_s=args.horizon)
     cluster = None
     if args.scheduler is None:
         # processes, loopback only, no dashboard: nothing listens beyond 127.0.0.1

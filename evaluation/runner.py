@@ -82,6 +82,24 @@ def resolve_mission(name_or_path: str) -> tuple[str, Mission, StartPoint]:
     return path.stem, mission, StartPoint(first.x, first.y, azimuth % 360.0)
 
 
+def check_spec(spec: EvaluationSpec) -> None:
+    """Raise EvaluationError (or MissionError) for a spec the run would refuse: unknown mission or sea
+    state, a current that is not a finite number, a parameter value the parameter table refuses."""
+    from autopilot.params import ParameterStore
+    from sim.environment import SEA_STATES
+
+    if spec.sea_state not in SEA_STATES:
+        raise EvaluationError(f"unknown sea state {spec.sea_state!r}; choose one of {', '.join(SEA_STATES)}")
+    if not all(math.isfinite(c) for c in spec.current_ne):
+        raise EvaluationError(f"current {spec.current_ne} m/s is not a finite north, east pair")
+    resolve_mission(spec.mission)
+    params = ParameterStore()
+    for name, value in spec.params.items():
+        result = params.set(name, value, Mode.MANUAL)
+        if not result.accepted:
+            raise EvaluationError(f"parameter {name}={value:g} refused: {result.reason}")
+
+
 def mission_items(mission: Mission) -> list[MissionItem]:
     return [MissionItem(seq=k, frame=w.frame, command=w.command, x=w.x, y=w.y, z=w.z, param1=w.param1,
                         param2=w.param2, param3=w.param3, param4=w.param4, current=(k == 0),

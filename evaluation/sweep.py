@@ -78,6 +78,19 @@ def apply_condition(base: EvaluationSpec, condition: dict) -> EvaluationSpec:
     return replace(spec, current_ne=(current_n, current_e), params=params)
 
 
+def check_conditions(base: EvaluationSpec, conditions: Iterable[dict]) -> None:
+    """Refuse the sweep, before any worker starts, if one of its runs would be refused."""
+    from evaluation.runner import EvaluationError, check_spec
+    from survey.model import MissionError
+
+    for condition in conditions:
+        try:
+            check_spec(apply_condition(base, condition))
+        except (EvaluationError, MissionError) as exc:
+            where = ", ".join(f"{axis}={value}" for axis, value in condition.items())
+            raise SweepError(f"run {where}: {exc}") from None
+
+
 def grid_conditions(axes: Sequence[tuple[str, list]]) -> list[dict]:
     """Every combination of the axes' values (the first axis varies slowest)."""
     names = [name for name, _values in axes]

@@ -18,6 +18,7 @@ import socket
 from dataclasses import dataclass
 from typing import Callable
 
+import serial
 import serial_asyncio
 
 log = logging.getLogger(__name__)
@@ -309,12 +310,16 @@ def endpoint_from_url(url: str, **options) -> Endpoint:
     except ValueError:
         raise ValueError(f"endpoint {url!r}: {tail!r} is not a port/baud number") from None
     if scheme in ("udpout", "udpin"):
-        if not 0 <= number <= 65535:
-            raise ValueError(f"endpoint {url!r}: port {number} out of range")
+        lowest = 1 if scheme == "udpout" else 0  # udpin:HOST:0 listens on a port the system picks
+        if not lowest <= number <= 65535:
+            raise ValueError(f"endpoint {url!r}: port {number} out of range {lowest}..65535")
         cls = UdpOutEndpoint if scheme == "udpout" else UdpInEndpoint
         return cls(url, head, number, **options)
     if scheme == "serial":
         if number <= 0:
             raise ValueError(f"endpoint {url!r}: baud rate must be positive")
+        if number not in serial.SerialBase.BAUDRATES:
+            raise ValueError(f"endpoint {url!r}: {number} is not a standard serial baud rate "
+                             f"(e.g. 57600 for a SiK radio)")
         return SerialEndpoint(url, head, number, **options)
     raise ValueError(f"endpoint {url!r}: unknown scheme {scheme!r} (udpout, udpin, serial)")

@@ -48,11 +48,50 @@ class Config:
         return Path(value).expanduser() if value else None
 
     def with_overrides(self, overrides: dict[str, Any]) -> "Config":
-        return Config(_merge(self.data, overrides))
+        merged = _merge(self.data, overrides)
+        check_ranges(merged)
+        return Config(merged)
+
+
+def _in_range(data: dict[str, Any], section: str, key: str, low: float, high: float, why: str) -> None:
+    value = data[section][key]
+    if not low <= value <= high:  # NaN fails too
+        raise ConfigError(f"[{section}] {key} = {value!r} is out of range: {why}")
+
+
+def check_ranges(data: dict[str, Any]) -> None:
+    """Refuse, with one sentence, every value outside the range the boat or its protocols can use."""
+    from gcs_bridge.endpoints import endpoint_from_url
+    from gcs_bridge.link import signing_key_from_hex
+    from autopilot.mavlink.profiles import PROFILES
+    from autopilot.mavlink.telemetry import STREAM_SETS
+
+    for key in ("system_id", "component_id"):
+        _in_range(data, "vehicle", key, 1, 255, f"MAVLink {key.replace('_', ' ')}s are 1..255")
+    _in_range(data, "can", "bitrate", 10_000, 1_000_000, "classic CAN runs at 10 kbit/s to 1 Mbit/s")
+    mavlink = data["mavlink"]
+    for url in mavlink["endpoints"]:
+        if not isinstance(url, str):
+            raise ConfigError(f"[mavlink] endpoints must be strings, got {url!r}")
+        try:
+            endpoint_from_url(url)
+        except ValueError as exc:
+            raise ConfigError(f"[mavlink] endpoints: {exc}") from None
+    if mavlink["profile"] not in PROFILES:
+        raise ConfigError(f"[mavlink] profile = {mavlink['profile']!r} is unknown; choose one of {sorted(PROFILES)}")
+    if mavlink["telemetry"] not in STREAM_SETS:
+        raise ConfigError(f"[mavlink] telemetry = {mavlink['telemetry']!r} is unknown; "
+                          f"choose one of {sorted(STREAM_SETS)}")
+    try:
+        signing_key_from_hex(mavlink["signing_key"])
+    except ValueError as exc:
+        raise ConfigError(f"[mavlink] {exc}") from None
+    _in_range(data, "log", "max_file_mb", 1, 1024 * 1024, "a log file is 1 MiB to 1 TiB")
+    _in_range(data, "sitl", "can_hub_port", 1, 65535, "TCP ports are 1..65535")
 
 
 def load_config(path: str | Path | None = None, overrides: dict[str, Any] | None = None) -> Config:
-    """Load the defaults, then the file at `path` (if any), then `overrides` (nested dict)."""
+    """Load the defaults, then the file at `path` (if any), then `overrides` (nested dict); check ranges."""
     data = tomllib.loads(default_config_text())
     if path is not None:
         try:
@@ -68,4 +107,5 @@ def load_config(path: str | Path | None = None, overrides: dict[str, Any] | None
         data = _merge(data, user)
     if overrides:
         data = _merge(data, overrides)
+    check_ranges(data)
     return Config(data)

@@ -39,6 +39,29 @@ def _fault_spec(text: str) -> tuple[str, dict[str, float]]:
     return name, params
 
 
+def current_component(text: str) -> float:
+    """One component of the water current, m/s: a finite number, negative allowed."""
+    try:
+        value = float(text)
+    except ValueError:
+        hint = " (give north and east as two numbers, e.g. --current 0.2 -0.1)" if "," in text else ""
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number{hint}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
+    return value
+
+
+def add_current_argument(parser) -> None:
+    """`--current NORTH EAST`, the one form every command with a water current takes.
+
+    Two separate numbers, because argparse reads a lone "-0.2" as a negative number (the parser has
+    no option that looks like one), whereas a combined "-0.2,0.1" would be taken for an option.
+    """
+    parser.add_argument("--current", type=current_component, nargs=2, default=(0.0, 0.0), metavar=("NORTH", "EAST"),
+                        help="constant water current in m/s, north then east, e.g. --current 0.2 -0.1 "
+                             "(eq. 3.7; default 0 0)")
+
+
 def add_plant_arguments(parser) -> None:
     """The plant switches, on a parser or an argument group."""
     add = parser.add_argument
@@ -48,8 +71,7 @@ def add_plant_arguments(parser) -> None:
     add("--start-heading", type=float, default=0.0, metavar="DEG", help="start heading, degrees from north (default 0)")
     add("--sea-state", choices=sorted(SEA_STATES), default="calm",
         help="sea-state preset: calm (still water, no noise), beaufort2, beaufort4 (default %(default)s)")
-    add("--current", type=float, nargs=2, default=(0.0, 0.0), metavar=("NORTH", "EAST"),
-        help="constant water current in m/s (eq. 3.7; default 0 0)")
+    add_current_argument(parser)
     add("--speed-curve", choices=sorted(SPEED_CURVES), default="linear",
         help="throttle to water speed: linear (eq. 3.4, 1.9 m/s at full) or measured (Fig. 3.2 / Table 6.2)")
     add("--rudder-deadband", action="store_true", help="model the rudder node's 1.72 deg bang-bang deadband")

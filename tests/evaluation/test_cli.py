@@ -33,7 +33,7 @@ def test_a_waypoint_file_with_current_seed_and_parameter(tmp_path, capsys):
                                          (start.lat + 0.001, start.lon + 0.003)]), plan)
     out = tmp_path / "line.json"
     plots = tmp_path / "plots"
-    code = main(["evaluate", "--mission", str(plan), "--current", "0.1,-0.05", "--seed", "3", "--param",
+    code = main(["evaluate", "--mission", str(plan), "--current", "0.1", "-0.05", "--seed", "3", "--param",
                  "L2_TSTAR=10", "--horizon", "60", "--no-progress", "--json", str(out), "--plots", str(plots)])
     assert code == 0
     summary = json.loads(out.read_text())
@@ -54,7 +54,7 @@ def test_impossible_conditions_are_refused_with_a_reason(capsys, argv, message):
     assert message in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("argv", [["--current", "0.1"], ["--current", "nan,0"], ["--param", "L2_TSTAR"],
+@pytest.mark.parametrize("argv", [["--current", "0.1"], ["--current", "nan", "0"], ["--current", "0.1,0"], ["--param", "L2_TSTAR"],
                                   ["--sea-state", "hurricane"], ["--horizon", "-5"]])
 def test_malformed_arguments_are_refused_by_the_parser(capsys, argv):
     with pytest.raises(SystemExit) as exited:
@@ -86,14 +86,14 @@ def test_sweep_runs_a_grid_on_a_local_dask_cluster_and_writes_parquet(tmp_path):
     assert out.with_suffix(".png").read_bytes()[:4] == b"\x89PNG"
 
 
-def test_a_failing_sweep_run_becomes_a_row_with_its_error(tmp_path):
+def test_a_sweep_with_a_refused_value_stops_before_any_run_and_writes_nothing(tmp_path, capsys):
     out = tmp_path / "sweep.csv"
     code = main(["sweep", "--mission", "bowtie", "--grid", "L2_TSTAR=8,999", "--horizon", "5", "--workers", "1",
                  "--out", str(out)])
-    assert code == 1
-    table = pd.read_csv(out, keep_default_na=False)
-    assert table.loc[0, "error"] == "" and "L2_TSTAR=999.0 refused" in table.loc[1, "error"]
-    assert math.isclose(float(table.loc[0, "duration_s"]), 5.0, abs_tol=0.02)
+    assert code == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert line == "seaslug sweep: run L2_TSTAR=999.0: parameter L2_TSTAR=999 refused: L2_TSTAR: value 999 out of range 1..60 s"
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_bench_prints_every_figure(capsys):

@@ -2,7 +2,8 @@
 import pytest
 
 from evaluation.runner import EvaluationSpec
-from evaluation.sweep import SweepError, apply_condition, grid_conditions, parse_axis, parse_range, sampled_conditions
+from evaluation.sweep import (SweepError, apply_condition, check_conditions, grid_conditions, parse_axis, parse_range,
+                              run_sweep, sampled_conditions)
 
 
 def test_axes_parse_to_typed_values():
@@ -48,3 +49,33 @@ def test_a_condition_sets_the_spec_and_merges_parameters():
     assert spec.params == {"YAW_RATE_K": 0.5, "L2_TSTAR": 9.0}
     assert spec.mission == "bowtie" and spec.horizon_s == 60.0
     assert base.params == {"YAW_RATE_K": 0.5}
+
+
+@pytest.mark.parametrize("condition, words", [
+    ({"sea_state": "stormy"}, "unknown sea state 'stormy'"),
+    ({"mission": "atlantis"}, "neither a thesis mission"),
+    ({"L2_TSTAR": 1e6}, "L2_TSTAR=1e+06 refused"),
+    ({"NO_SUCH_PARAM": 1.0}, "NO_SUCH_PARAM"),
+    ({"current_n": float("nan")}, "not a finite"),
+])
+def test_a_condition_a_run_would_refuse_stops_the_sweep_before_it_starts(condition, words):
+    fine = {key: EvaluationSpec.__dataclass_fields__[key].default for key in ("sea_state", "mission")
+            if key in condition} or {"seed": 0}
+    with pytest.raises(SweepError, match="run ") as refused:
+        check_conditions(EvaluationSpec(), [fine, condition])
+    assert words in str(refused.value)
+
+
+def _fails_on_seed_1(spec: EvaluationSpec) -> dict:
+    if spec.seed == 1:
+        raise RuntimeError("plant diverged")
+    return {"duration_s": 1.0}
+
+
+def test_a_run_that_fails_on_a_worker_becomes_a_row_with_its_error():
+    from dask.distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=1, processes=False, host="127.0.0.1", dashboard_address=None) as cluster, Client(cluster) as client:
+        rows = run_sweep(EvaluationSpec(), [{"seed": 0}, {"seed": 1}], client, evaluate=_fails_on_seed_1)
+    assert rows[0]["error"] == "" and rows[0]["duration_s"] == 1.0
+    assert rows[1]["error"] == "RuntimeError: plant diverged"
