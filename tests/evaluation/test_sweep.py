@@ -75,7 +75,7 @@ def _fails_on_seed_1(spec: EvaluationSpec) -> dict:
 def test_a_run_that_fails_on_a_worker_becomes_a_row_with_its_error():
     from dask.distributed import Client, LocalCluster
 
-    with LocalCluster(n_workers=1, processes=False, host="127.0.0.1", dashboard_address=None) as cluster, Client(cluster) as client:
+    with LocalCluster(n_workers=1, processes=False, dashboard_address=None) as cluster, Client(cluster) as client:
         rows = run_sweep(EvaluationSpec(), [{"seed": 0}, {"seed": 1}], client, evaluate=_fails_on_seed_1)
     assert rows[0]["error"] == "" and rows[0]["duration_s"] == 1.0
     assert rows[1]["error"] == "RuntimeError: plant diverged"
