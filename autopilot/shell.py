@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import asyncio
 import logging
-import time
 from dataclasses import dataclass, field
 from typing import Callable, Protocol, Sequence
 
@@ -18,6 +17,7 @@ from autopilot.api import VehicleCore
 from autopilot.datalogger import Datalogger
 from autopilot.loop_timing import DeadlineSchedule, TimingStats
 from autopilot.recording import ShellRecorder, recorded_bus, recorded_link
+from seaslug.clock import Clock
 
 log = logging.getLogger("seaslug.autopilot")
 
@@ -59,7 +59,7 @@ class AutopilotShell:
     bus: can.BusABC
     link: MavlinkPort
     period: float = CONTROL_PERIOD_S
-    clock: Callable[[], float] = time.monotonic
+    clock: Clock = field(default_factory=Clock)
     timing: TimingStats = field(default_factory=TimingStats)
     counters: BusCounters = field(default_factory=BusCounters)
     after_step: Callable[[float], None] | None = None  # e.g. the datalogger
@@ -103,24 +103,22 @@ class AutopilotShell:
             self.after_step(t)
 
     async def run(self, stop: asyncio.Event) -> TimingStats:
-        t0 = self.clock()
+        t0 = self.clock.now()
         schedule = DeadlineSchedule(self.period, start=t0)
         while not stop.is_set():
-            delay = schedule.due() - self.clock()
-            if delay > 0:
-                await asyncio.sleep(delay)
-            else:
-                await asyncio.sleep(0)  # let the link tasks run even when behind
-            started = self.clock()
+            await self.clock.sleep_until(schedule.due())  # lets the link tasks run even when behind
+            started = self.clock.now()
             self.step(started - t0)
-            finished = self.clock()
-            self.timing.record(finished - started, started - schedule.due())
+            finished = self.clock.now()
+            self.timing.record(self.clock.wall_seconds(finished - started),
+                               self.clock.wall_seconds(started - schedule.due()))
             schedule.advance(finished)
         return self.timing
 
 
-async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None) -> TimingStats:
-    """Run the autopilot service described by `cfg` (a `seaslug.config.Config`) until `stop` is set."""
+async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None, clock: Clock | None = None) -> TimingStats:
+    """Run the autopilot service described by `cfg` (a `seaslug.config.Config`) until `stop` is set,
+    on `clock` (the wall clock unless given)."""
     from autopilot.core import AutopilotCore
     from autopilot.mavlink import MavlinkServices
     from autopilot.params import ParameterStore
@@ -128,6 +126,7 @@ async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None) -> Timi
     from canbus.bus import open_bus_from_config
     from gcs_bridge.link import MavlinkLink
 
+    clock = clock or Clock()
     vehicle, mavlink_cfg = cfg.section("vehicle"), cfg.section("mavlink")
     params = ParameterStore()
     params_path = cfg.path("parameters", "storage")
@@ -146,7 +145,7 @@ async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None) -> Timi
     datalogger = recorder = None
     log_directory = cfg.path("log", "directory")
     if log_directory is not None:
-        datalogger = Datalogger(log_directory, epoch_s=time.time(), system_id=vehicle["system_id"],
+        datalogger = Datalogger(log_directory, epoch_s=clock.unix(), system_id=vehicle["system_id"],
                                 max_file_bytes=int(cfg.section("log")["max_file_mb"] * 1024 * 1024))
         recorder = ShellRecorder(datalogger, core)
         bus, link_port = recorded_bus(bus, recorder), recorded_link(link, recorder)
@@ -164,7 +163,7 @@ async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None) -> Timi
         if recorder is not None:
             recorder.after_step(t)
 
-    shell = AutopilotShell(core, services, bus, link_port, after_step=after_step)
+    shell = AutopilotShell(core, services, bus, link_port, clock=clock, after_step=after_step)
     try:
         await link.open()
         log.info("autopilot running: CAN %s, MAVLink %s", cfg.section("can")["interface"],

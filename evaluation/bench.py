@@ -7,7 +7,8 @@
 - `realtime_figures`: the lead's `AutopilotShell` at 100 Hz for a few seconds against the plant on
   an in-process python-can `virtual` bus, with a loopback MAVLink link and the datalogger wired in:
   loop lateness (median, p99), skipped ticks, and the CPU share of the autopilot's steps and of the
-  whole process (plant included).
+  whole process (plant included). The plant steps half a period after the shell's deadlines, as the
+  plant process of SITL does not hold the autopilot's event loop at them.
 - `stream_figures`: downlink bytes per second of each telemetry stream set, by the MAVLink services
   engineer's `autopilot.mavlink.bench_streams.measure`.
 """
@@ -23,6 +24,7 @@ from autopilot.loop_timing import DeadlineSchedule, TimingStats
 from evaluation.lockstep import Lockstep
 from evaluation.runner import (FIX_TIMEOUT_S, GCS_HEARTBEAT_TICKS, PERIOD_S, EvaluationError, EvaluationSpec,
                                make_core, make_plant, evaluate, mission_items, resolve_mission)
+from seaslug.clock import Clock
 
 
 class _TimedPlant:
@@ -113,28 +115,28 @@ async def _realtime(seconds: float, log_dir: str) -> dict[str, float]:
     logger = Datalogger(log_dir, epoch_s=time.time(), fsync=True, prefix="bench")
     recorder = ShellRecorder(logger, core)
     services = MavlinkServices(core)
+    clock = Clock()
     shell = AutopilotShell(core, services, recorded_bus(shell_bus, recorder), recorded_link(link, recorder),
-                           after_step=recorder.after_step)
+                           clock=clock, after_step=recorder.after_step)
     stop = asyncio.Event()
 
     async def plant_loop() -> None:
-        schedule = DeadlineSchedule(PERIOD_S, start=time.monotonic())
+        schedule = DeadlineSchedule(PERIOD_S, start=clock.now() + PERIOD_S / 2)
         tick = 0
         while not stop.is_set():
-            delay = schedule.due() - time.monotonic()
-            await asyncio.sleep(max(0.0, delay))
+            await clock.sleep_until(schedule.due())
             received = []
             while (frame := plant_bus.recv(timeout=0.0)) is not None:
                 received.append(frame)
             for frame in plant.step(tick * PERIOD_S, received):
                 plant_bus.send(frame)
             if tick % GCS_HEARTBEAT_TICKS == 0:
-                core.note_gcs_heartbeat(shell.clock() - shell_started)
+                core.note_gcs_heartbeat(clock.now() - shell_started)
             tick += 1
-            schedule.advance(time.monotonic())
+            schedule.advance(clock.now())
 
     await link.open()
-    shell_started = shell.clock()
+    shell_started = clock.now()
     cpu_start, wall_start = time.process_time(), time.monotonic()
     try:
         plant_task = asyncio.create_task(plant_loop())

@@ -1,6 +1,7 @@
 """The plant against the wall clock on a python-can bus, with a loopback control channel.
 
-Tick k is due at start + k * 0.01 s on the monotonic clock, so lateness never turns into drift; a late
+Tick k is due at start + k * 0.01 s on the process's clock (the wall clock, or the sped-up timeline
+`seaslug sitl --speedup` shares with the autopilot), so lateness never turns into drift; a late
 loop hands the plant the tick the clock has reached and the plant integrates the missed steps (the
 simulated boat never runs slow). Frames heard on the bus since the previous tick go in; the frames the
 nodes sent go out. The control channel serves `sim.control` commands, one JSON object per line, on
@@ -11,9 +12,10 @@ from __future__ import annotations
 import asyncio
 import json
 import logging
-import time
 
 import can
+
+from seaslug.clock import Clock
 
 from sim.control import apply_command
 from sim.plant import Plant, TICKS_PER_SECOND
@@ -25,8 +27,10 @@ MAX_CONTROL_LINE = 4096
 
 
 class PlantProcess:
-    def __init__(self, plant: Plant, bus: can.BusABC, control_port: int | None = None) -> None:
+    def __init__(self, plant: Plant, bus: can.BusABC, control_port: int | None = None,
+                 clock: Clock | None = None) -> None:
         self.plant = plant
+        self.clock = clock or Clock()
         self.bus = bus
         self.control_port = control_port
         self.bound_control_port: int | None = None
@@ -63,11 +67,11 @@ class PlantProcess:
             self.bound_control_port = server.sockets[0].getsockname()[1]
             log.info("control channel on %s:%d", CONTROL_HOST, self.bound_control_port)
         period = 1.0 / TICKS_PER_SECOND
-        start = time.monotonic()
+        start = self.clock.now()
         last_tick = -1
         try:
             while not stop.is_set():
-                tick = int((time.monotonic() - start) / period)
+                tick = int((self.clock.now() - start) / period)
                 if duration_s is not None and tick * period > duration_s:
                     break
                 if tick > last_tick:
@@ -84,8 +88,7 @@ class PlantProcess:
                             log.warning("CAN send failed: %s", exc)
                     self.ticks += tick - last_tick
                     last_tick = tick
-                delay = start + (last_tick + 1) * period - time.monotonic()
-                await asyncio.sleep(max(0.0, delay))
+                await self.clock.sleep_until(start + (last_tick + 1) * period)
         finally:
             notifier.stop()
             if server is not None:
