@@ -73,11 +73,14 @@ def add_plant_arguments(parser) -> None:
         help="sea-state preset: calm (still water, no noise), beaufort2, beaufort4 (default %(default)s)")
     add_current_argument(parser)
     add("--speed-curve", choices=sorted(SPEED_CURVES), default="linear",
-        help="throttle to water speed: linear (eq. 3.4, 1.9 m/s at full) or measured (Fig. 3.2 / Table 6.2)")
+        help="throttle to water speed: linear (eq. 3.4, 1.9 m/s at full) or measured (Fig. 3.2 / Table 6.2) "
+             "(default %(default)s)")
     add("--rudder-deadband", action="store_true", help="model the rudder node's 1.72 deg bang-bang deadband")
     add("--rudder-resolution", action="store_true", help="model the rudder stepper's 0.2 deg resolution")
-    add("--rudder-calibrated", action="store_true",
-        help="start with the rudder calibrated (otherwise it waits for a 0x081 calibration, as on the boat)")
+    add("--rudder", choices=("calibrated", "uncalibrated"), default="calibrated",
+        help="the rudder at start: calibrated, ready to drive, or uncalibrated as on the boat, moving only "
+             "after a calibration (0x081: joystick button 9, or PREFLIGHT_CALIBRATION param7=1) "
+             "(default %(default)s)")
     add("--gps-latency", type=float, default=PlantConfig.gps_latency_s, metavar="S",
         help="GPS200 output latency in seconds (default %(default)s)")
     add("--gps-antenna", type=float, nargs=2, default=(PlantConfig.gps_antenna_forward_m, PlantConfig.gps_antenna_right_m),
@@ -92,10 +95,10 @@ def add_plant_arguments(parser) -> None:
     add("--solar-w", type=float, default=PlantConfig.solar_w, metavar="W", help="solar input when --solar (default %(default)s W)")
     add("--no-emulate", action="append", default=[], choices=EMULATED_NODES, metavar="NODE",
         help=f"never emulate this node (repeatable; one of {', '.join(EMULATED_NODES)}); nodes heard on the bus "
-             "are not emulated anyway")
+             "are not emulated anyway (default: emulate every node not heard)")
     add("--seed", type=int, default=0, help="seed of every random disturbance and noise (default 0)")
     add("--fault", action="append", default=[], type=_fault_spec, metavar="FAULT[:NAME=VALUE,...]",
-        help=f"inject a fault from the start (repeatable): {', '.join(f.value for f in Fault)}")
+        help=f"inject a fault from the start (repeatable): {', '.join(f.value for f in Fault)} (default: none)")
     add("--control-port", type=int, default=DEFAULT_CONTROL_PORT, metavar="PORT",
         help="TCP port on 127.0.0.1 for run-time control (default %(default)s; 0 picks a free port, -1 disables)")
 
@@ -106,7 +109,7 @@ def plant_config_from_args(args: argparse.Namespace) -> PlantConfig:
         start_lat_deg=args.start_lat, start_lon_deg=args.start_lon, start_heading_rad=math.radians(args.start_heading),
         sea_state=args.sea_state, current_north_mps=args.current[0], current_east_mps=args.current[1],
         speed_curve=args.speed_curve, rudder_deadband=args.rudder_deadband, rudder_resolution=args.rudder_resolution,
-        rudder_calibrated=args.rudder_calibrated, gps_latency_s=args.gps_latency,
+        rudder_calibrated=args.rudder == "calibrated", gps_latency_s=args.gps_latency,
         gps_antenna_forward_m=args.gps_antenna[0], gps_antenna_right_m=args.gps_antenna[1],
         gps_startup_s=args.gps_startup, water_depth_m=args.water_depth,
         roll_pitch_from_swell=not args.no_swell_attitude, tokimec_gps_frames=not args.no_tokimec_gps,
@@ -116,6 +119,7 @@ def plant_config_from_args(args: argparse.Namespace) -> PlantConfig:
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
+    from seaslug.clock import add_clock_arguments
     from seaslug.config import load_config
 
     sitl = load_config().section("sitl")
@@ -127,10 +131,14 @@ def configure(parser: argparse.ArgumentParser) -> None:
     bus.add_argument("--can-host", default=sitl["can_hub_host"], help="socketcand hub host (default %(default)s)")
     bus.add_argument("--can-port", type=int, default=sitl["can_hub_port"], help="socketcand hub port (default %(default)s)")
     add_plant_arguments(parser.add_argument_group("plant"))
-    parser.add_argument("--duration", type=float, metavar="S", help="stop after S seconds (default: run until signalled)")
+    parser.add_argument("--duration", type=float, metavar="S",
+                        help="stop after S simulated seconds (default: run until signalled)")
+    add_clock_arguments(parser)
     parser.add_argument("--send", metavar="COMMAND",
-                        help="do not run a plant: send COMMAND to the plant on --control-port and print its reply")
-    parser.add_argument("--log-level", default="INFO", choices=["DEBUG", "INFO", "WARNING", "ERROR"])
+                        help="do not run a plant: send COMMAND to the plant on --control-port and print its reply "
+                             "(default: run the plant)")
+    parser.add_argument("--log-level", default="INFO", choices=["DEBUG", "INFO", "WARNING", "ERROR"],
+                        help="log messages from this level up (default %(default)s)")
 
 
 def send_command(text: str, port: int, timeout_s: float = 5.0) -> dict:
@@ -170,10 +178,12 @@ def run(args: argparse.Namespace) -> int:
     if args.send is not None:
         return _send(args)
     from canbus.bus import CanBusUnavailable, open_bus
+    from seaslug.clock import clock_from_args
     from sim.plant import Plant
     from sim.process import PlantProcess
 
     try:
+        clock = clock_from_args(args)
         plant = Plant(plant_config_from_args(args), seed=args.seed)
         for name, params in args.fault:
             plant.inject(name, **params)
@@ -187,7 +197,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"seaslug sim: {exc}", file=sys.stderr)
         return 1
     control_port = None if args.control_port < 0 else args.control_port
-    process = PlantProcess(plant, bus, control_port)
+    process = PlantProcess(plant, bus, control_port, clock)
     try:
         asyncio.run(_run_plant(process, args.duration))
     except OSError as exc:

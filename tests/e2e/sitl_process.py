@@ -34,9 +34,12 @@ def _pids_in_session(session_id: int) -> list[int]:
 class SitlProcess:
     """`seaslug sitl` in its own session, so every process it starts can be found afterwards."""
 
-    def __init__(self, tmp_path: Path, *extra_args: str, config: str = ""):
+    def __init__(self, tmp_path: Path, *extra_args: str, config: str = "", instance: int = 0):
         self.log_path = tmp_path / "sitl.log"
         self.tmp_path = tmp_path
+        self.instance = instance
+        self.control_port = free_port(socket.SOCK_STREAM)  # the plant's; private like the CAN hub port
+        self.state_dir = tmp_path / "state" / str(instance)  # SITL keeps parameters, mission and logs here
         self.extra_args = extra_args
         self.extra_config = config  # more TOML sections, e.g. [mavlink] endpoints
         self.proc: subprocess.Popen | None = None
@@ -44,18 +47,15 @@ class SitlProcess:
     def __enter__(self) -> "SitlProcess":
         config = self.tmp_path / "seaslug.toml"
         config.write_text(
-            "[parameters]\n"
-            f'storage = "{self.tmp_path / "parameters.json"}"\n'
-            f'mission_storage = "{self.tmp_path / "mission.json"}"\n'
-            "[log]\n"
-            f'directory = "{self.tmp_path / "logs"}"\n'
             # a private CAN hub port, so a SITL someone else runs on this machine cannot interfere
             f"[sitl]\ncan_hub_port = {free_port(socket.SOCK_STREAM)}\n"
+            f'state_directory = "{self.tmp_path / "state"}"\n'
             + self.extra_config
         )
         self._log = open(self.log_path, "wb")
         self.proc = subprocess.Popen(
-            [sys.executable, "-m", "seaslug.cli", "sitl", "--config", str(config), *self.extra_args],
+            [sys.executable, "-m", "seaslug.cli", "sitl", "--config", str(config), "--instance", str(self.instance),
+             "--control-port", str(self.control_port), *self.extra_args],
             stdout=self._log,
             stderr=subprocess.STDOUT,
             start_new_session=True,

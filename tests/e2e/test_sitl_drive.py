@@ -65,7 +65,7 @@ def test_qgc_port_sees_a_boat_that_manual_control_drives(tmp_path):
         assert sitl.stop() == 0, sitl.log()
         assert sitl.leftover_pids() == []
     # the autopilot's datalogger kept every control tick: one tlog, readable by pymavlink
-    (tlog,) = (tmp_path / "logs").glob("*.tlog")
+    (tlog,) = (sitl.state_dir / "logs").glob("*.tlog")
     reader = mavutil.mavlink_connection(str(tlog), dialect=mavlink_dialect.DIALECT_NAME)
     ticks = 0
     while reader.recv_match(type="CONTROLLER_DATA") is not None:

@@ -67,7 +67,7 @@ def test_switches_make_the_plant_config():
     cfg = plant_config_from_args(_args(
         "--start-lat", "36.95", "--start-lon", "-122.01", "--start-heading", "90", "--sea-state", "beaufort2",
         "--current", "0.1", "-0.2", "--speed-curve", "measured", "--rudder-deadband", "--rudder-resolution",
-        "--rudder-calibrated", "--gps-latency", "1.0", "--gps-antenna", "-2", "0.3", "--gps-startup", "4",
+        "--rudder", "calibrated", "--gps-latency", "1.0", "--gps-antenna", "-2", "0.3", "--gps-startup", "4",
         "--water-depth", "8", "--no-swell-attitude", "--no-tokimec-gps", "--solar", "--solar-w", "9.5", "--no-emulate", "rc",
         "--no-emulate", "wso100"))
     assert cfg == PlantConfig(

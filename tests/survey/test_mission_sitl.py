@@ -24,11 +24,10 @@ def sitl(tmp_path_factory):
     config = directory / "sitl.toml"
     config.write_text(
         f'[mavlink]\nendpoints = ["udpout:127.0.0.1:{port}"]\n'
-        f'[parameters]\nstorage = "{directory}/params.json"\nmission_storage = "{directory}/mission.json"\n'
-        f'[log]\ndirectory = ""\n[sitl]\ncan_hub_port = {_free_port(socket.SOCK_STREAM)}\n'
+        f'[sitl]\ncan_hub_port = {_free_port(socket.SOCK_STREAM)}\nstate_directory = "{directory}/state"\n'
     )
     process = subprocess.Popen(
-        [sys.executable, "-m", "seaslug.cli", "sitl", "--config", str(config), "--rudder-calibrated", "--gps-startup", "1",
+        [sys.executable, "-m", "seaslug.cli", "sitl", "--config", str(config), "--rudder", "calibrated", "--gps-startup", "1",
          "--control-port", "0", "--autopilot-log-level", "WARNING"],
         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
     )
