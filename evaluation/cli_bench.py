@@ -8,11 +8,11 @@ from evaluation.arguments import positive_seconds
 
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--lockstep-seconds", type=positive_seconds, default=300.0,
-                        help="simulated mission seconds for the step-time and speed-up figures")
+                        help="simulated mission seconds for the step-time and speed-up figures (default %(default)s)")
     parser.add_argument("--realtime-seconds", type=positive_seconds, default=5.0,
-                        help="wall seconds of the real-time shell at 100 Hz")
+                        help="wall seconds of the real-time shell at 100 Hz (default %(default)s)")
     parser.add_argument("--stream-seconds", type=positive_seconds, default=60.0,
-                        help="simulated seconds per telemetry stream set")
+                        help="simulated seconds per telemetry stream set (default %(default)s)")
 
 
 def run(args: argparse.Namespace) -> int:

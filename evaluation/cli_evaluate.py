@@ -19,16 +19,17 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
     parser.add_argument("--mission", default="trapezoid",
                         help=f"{', '.join(THESIS_MISSION_NAMES)}, or a .plan/.waypoints/.csv file (default trapezoid)")
-    parser.add_argument("--sea-state", default="calm", choices=sorted(SEA_STATES), help="plant sea-state preset")
+    parser.add_argument("--sea-state", default="calm", choices=sorted(SEA_STATES),
+                        help="plant sea-state preset (default %(default)s)")
     add_current_argument(parser)
-    parser.add_argument("--seed", type=int, default=0, help="seed of the plant's disturbances and noise")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the plant's disturbances and noise (default %(default)s)")
     parser.add_argument("--param", type=param_assignment, action="append", default=[], metavar="NAME=VALUE",
-                        help="set an autopilot parameter before the run (repeatable)")
+                        help="set an autopilot parameter before the run (repeatable; default: none)")
     parser.add_argument("--horizon", type=positive_seconds, default=None, metavar="S",
                         help="stop after this much mission time (default: when the mission completes)")
-    parser.add_argument("--json", type=Path, default=None, metavar="OUT", help="write the figures as JSON")
-    parser.add_argument("--plots", type=Path, default=None, metavar="DIR", help="write Figs 5.1-5.3 as PNG")
-    parser.add_argument("--log", type=Path, default=None, metavar="DIR", help="write the run's tlog there")
+    parser.add_argument("--json", type=Path, default=None, metavar="OUT", help="write the figures as JSON (default: print them only)")
+    parser.add_argument("--plots", type=Path, default=None, metavar="DIR", help="write Figs 5.1-5.3 as PNG (default: no plots)")
+    parser.add_argument("--log", type=Path, default=None, metavar="DIR", help="write the run's tlog there (default: no log)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 

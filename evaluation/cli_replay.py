@@ -12,7 +12,7 @@ from evaluation.replay import ReplayError, plot_replay, replay
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("log", type=Path, help="a tlog written by the datalogger (autopilot or seaslug evaluate --log)")
     parser.add_argument("--param", type=param_assignment, action="append", default=[], metavar="NAME=VALUE",
-                        help="replay with this parameter changed (repeatable)")
+                        help="replay with this parameter changed (repeatable; default: as recorded)")
     parser.add_argument("--plot", type=Path, default=None, metavar="PNG",
                         help="where to draw recorded vs replayed rudder (default: LOG with .replay.png)")
 

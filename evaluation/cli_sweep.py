@@ -20,21 +20,22 @@ MAX_SERIES = 8         # more values of the second axis than this are drawn as o
 def configure(parser: argparse.ArgumentParser) -> None:
     from sim.cli import add_current_argument
 
-    parser.add_argument("--mission", default="trapezoid", help="mission of every run unless an axis sets it")
+    parser.add_argument("--mission", default="trapezoid", help="mission of every run unless an axis sets it (default %(default)s)")
     add_current_argument(parser)
     parser.add_argument("--grid", action="append", default=[], metavar="AXIS=V1,V2,...",
-                        help="grid axis: mission, sea_state, current_n, current_e, seed or a PARAMETER (repeatable)")
-    parser.add_argument("--random", type=int, default=None, metavar="N", help="draw N random conditions instead")
+                        help="grid axis: mission, sea_state, current_n, current_e, seed or a PARAMETER (repeatable; "
+                             "default: none)")
+    parser.add_argument("--random", type=int, default=None, metavar="N", help="draw N random conditions instead (default: the grid)")
     parser.add_argument("--range", action="append", default=[], metavar="AXIS=LOW:HIGH",
-                        help="numeric axis range for --random (repeatable)")
-    parser.add_argument("--sample-seed", type=int, default=0, help="seed of the random draw")
+                        help="numeric axis range for --random (repeatable; default: none)")
+    parser.add_argument("--sample-seed", type=int, default=0, help="seed of the random draw (default %(default)s)")
     parser.add_argument("--horizon", type=positive_seconds, default=None, metavar="S",
                         help="mission time limit of each run (default: until the mission completes)")
     parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
                         help="an existing Dask scheduler (tcp://...); default: a local cluster")
     parser.add_argument("--workers", type=int, default=MAX_LOCAL_WORKERS,
-                        help=f"local cluster worker processes (at most {MAX_LOCAL_WORKERS})")
-    parser.add_argument("--out", type=Path, default=Path("sweep.csv"), help="table: .csv or .parquet")
+                        help=f"local cluster worker processes (at most {MAX_LOCAL_WORKERS}; default %(default)s)")
+    parser.add_argument("--out", type=Path, default=Path("sweep.csv"), help="table: .csv or .parquet (default %(default)s)")
     parser.add_argument("--plot", type=Path, default=None, metavar="PNG",
                         help="summary plot (default: the table's name with .png)")
 

@@ -23,7 +23,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--to", dest="targets", action="append", required=True, metavar="URL",
                         help="ground-side endpoint; repeat for several ground stations")
     parser.add_argument("--serial-queue", type=int, default=100, metavar="FRAMES",
-                        help="frames a stalled serial radio may queue before the oldest are dropped")
+                        help="frames a stalled serial radio may queue before the oldest are dropped (default %(default)s)")
 
 
 class Bridge:
