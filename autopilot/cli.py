@@ -33,6 +33,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 def config_from_args(args: argparse.Namespace):
     """The configuration the options describe (ConfigError or ValueError says what is wrong)."""
+    from autopilot.log_retention import retention_from_config
     from seaslug.sitl_instance import sitl_instance
 
     overrides = overrides_from_args(args)
@@ -43,6 +44,7 @@ def config_from_args(args: argparse.Namespace):
     if args.out:
         overrides["mavlink"] = {"endpoints": [*cfg.section("mavlink")["endpoints"], *args.out]}
         cfg = load_config(args.config, overrides)
+    retention_from_config(cfg.section("log"))
     return cfg
 
 

@@ -12,8 +12,9 @@ What the logger writes itself, as MAVLink 2 packets from component `LOGGER_COMPO
 
 Size: at 100 Hz with every CAN frame and the radio stream set the log grows about 25 kB/s (about
 2.2 GB a day). A file that reaches `max_file_bytes` (256 MiB by default, `[log] max_file_mb`) is closed
-and the next one opened with the next serial; nothing is ever deleted or overwritten, and every file
-restates all parameters, so each one replays on its own.
+and the next one opened with the next serial; nothing is ever overwritten, and every file restates all
+parameters, so each one replays on its own. The logger itself deletes nothing: the shell applies the
+retention of `[log] keep_mb` / `keep_days` (`autopilot.log_retention`).
 
 Crash safety: records are written with `os.write` (no user-space buffer survives a crash) as soon as
 the oldest unwritten one is `FLUSH_INTERVAL_S` old in log time, so a kill -9 loses at most that much.

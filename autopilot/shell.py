@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import asyncio
 import logging
+import time
 from dataclasses import dataclass, field
 from typing import Callable, Protocol, Sequence
 
@@ -22,6 +23,7 @@ from seaslug.clock import Clock
 log = logging.getLogger("seaslug.autopilot")
 
 CONTROL_PERIOD_S = 0.01
+RETENTION_EVERY_S = 60.0
 MAX_FRAMES_PER_STEP = 2000  # a flooded bus must not starve the control step
 
 
@@ -120,6 +122,7 @@ async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None, clock: 
     """Run the autopilot service described by `cfg` (a `seaslug.config.Config`) until `stop` is set,
     on `clock` (the wall clock unless given)."""
     from autopilot.core import AutopilotCore
+    from autopilot.log_retention import apply_retention, retention_from_config
     from autopilot.mavlink import MavlinkServices
     from autopilot.params import ParameterStore
     from autopilot.persistence import MissionFile, MissionKeeper
@@ -127,6 +130,7 @@ async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None, clock: 
     from gcs_bridge.link import MavlinkLink
 
     clock = clock or Clock()
+    retention = retention_from_config(cfg.section("log"))
     vehicle, mavlink_cfg = cfg.section("vehicle"), cfg.section("mavlink")
     params = ParameterStore()
     params_path = cfg.path("parameters", "storage")
@@ -152,6 +156,14 @@ async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None, clock: 
         log.info("datalogger: %s", datalogger.status().path or datalogger.status().error)
     else:
         link_port = link
+    next_retention_t = 0.0
+
+    def keep_logs_within_retention() -> None:
+        deleted, problems = apply_retention(log_directory, retention, time.time(), keep=datalogger.status().path)
+        for path in deleted:
+            log.info("datalogger: deleted %s (beyond [log] keep_mb / keep_days)", path.name)
+        for problem in problems:
+            log.warning("datalogger: %s", problem)
 
     def after_step(t: float) -> None:
         if params_path is not None and services.take_save_request():
@@ -162,6 +174,10 @@ async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None, clock: 
             log.error("mission not saved: %s", problem)
         if recorder is not None:
             recorder.after_step(t)
+        nonlocal next_retention_t
+        if datalogger is not None and t >= next_retention_t:
+            keep_logs_within_retention()
+            next_retention_t = t + RETENTION_EVERY_S
 
     shell = AutopilotShell(core, services, bus, link_port, clock=clock, after_step=after_step)
     try:
