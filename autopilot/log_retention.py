@@ -7,15 +7,10 @@ is never deleted. File ages are the files' modification times on the wall clock.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
 
-from seaslug.config import ConfigError
-
-MAX_KEEP_MB = 10_000_000   # 10 TB: anything larger is a typing error
-MAX_KEEP_DAYS = 3650.0
 LOG_PATTERN = "*.tlog"
 
 
@@ -33,14 +28,8 @@ class StoredLog:
 
 
 def retention_from_config(log: dict) -> Retention:
-    """The `[log]` section's retention, or ConfigError naming the key and its allowed range."""
-    keep_mb, keep_days, file_mb = log["keep_mb"], log["keep_days"], log["max_file_mb"]
-    if keep_mb != 0 and not file_mb <= keep_mb <= MAX_KEEP_MB:
-        raise ConfigError(f"'log.keep_mb' must be 0 (keep every log) or from log.max_file_mb ({file_mb}) to "
-                          f"{MAX_KEEP_MB}, got {keep_mb}")
-    if not (math.isfinite(keep_days) and 0 <= keep_days <= MAX_KEEP_DAYS):
-        raise ConfigError(f"'log.keep_days' must be 0 (no age limit) to {MAX_KEEP_DAYS:g}, got {keep_days}")
-    return Retention(max_total_bytes=keep_mb * 1024 * 1024, max_age_s=keep_days * 86400.0)
+    """The retention of a `[log]` section (its ranges are checked when the configuration is read)."""
+    return Retention(max_total_bytes=log["keep_mb"] * 1024 * 1024, max_age_s=log["keep_days"] * 86400.0)
 
 
 def logs_to_delete(logs: Sequence[StoredLog], retention: Retention, now_s: float,

@@ -87,6 +87,11 @@ def check_ranges(data: dict[str, Any]) -> None:
     except ValueError as exc:
         raise ConfigError(f"[mavlink] {exc}") from None
     _in_range(data, "log", "max_file_mb", 1, 1024 * 1024, "a log file is 1 MiB to 1 TiB")
+    log = data["log"]
+    if log["keep_mb"] != 0:
+        _in_range(data, "log", "keep_mb", log["max_file_mb"], 10_000_000,
+                  f"0 keeps every log, otherwise from max_file_mb ({log['max_file_mb']}) to 10000000 MB")
+    _in_range(data, "log", "keep_days", 0, 3650, "0 is no age limit, otherwise up to 3650 days")
     _in_range(data, "sitl", "can_hub_port", 1, 65535, "TCP ports are 1..65535")
 
 

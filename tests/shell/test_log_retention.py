@@ -57,14 +57,15 @@ def test_defaults_keep_20_gb_without_an_age_limit():
 
 
 @pytest.mark.parametrize("log, message", [
-    ({"keep_mb": 100}, "'log.keep_mb' must be 0 (keep every log) or from log.max_file_mb (256)"),
-    ({"keep_mb": -1}, "'log.keep_mb' must be 0"),
-    ({"keep_days": -2.0}, "'log.keep_days' must be 0 (no age limit) to 3650"),
-    ({"keep_days": float("nan")}, "'log.keep_days' must be"),
+    ({"keep_mb": 100}, "[log] keep_mb = 100 is out of range: 0 keeps every log, otherwise from max_file_mb (256)"),
+    ({"keep_mb": -1}, "[log] keep_mb = -1 is out of range"),
+    ({"keep_days": -2.0}, "[log] keep_days = -2.0 is out of range: 0 is no age limit, otherwise up to 3650 days"),
+    ({"keep_days": float("nan")}, "[log] keep_days = nan is out of range"),
 ])
 def test_out_of_range_retention_is_refused(log, message):
-    with pytest.raises(ConfigError, match=message.replace("(", r"\(").replace(")", r"\)")):
-        retention_from_config(load_config(overrides={"log": log}).section("log"))
+    with pytest.raises(ConfigError) as refused:
+        load_config(overrides={"log": log})
+    assert message in str(refused.value)
 
 
 def test_the_autopilot_refuses_it_in_one_sentence(tmp_path):
@@ -73,4 +74,4 @@ def test_the_autopilot_refuses_it_in_one_sentence(tmp_path):
     result = subprocess.run([sys.executable, "-m", "seaslug.cli", "autopilot", "--config", str(config)],
                             capture_output=True, text=True, timeout=120)
     assert result.returncode == 2
-    assert "'log.keep_mb' must be 0" in result.stderr and "Traceback" not in result.stderr
+    assert "[log] keep_mb = 10 is out of range" in result.stderr and "Traceback" not in result.stderr
