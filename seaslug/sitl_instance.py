@@ -70,9 +70,15 @@ class SitlInstance:
 
 
 def sitl_instance(cfg: Config, number: int) -> SitlInstance:
+    """Instance `number` of the configuration (ValueError for an instance or state directory it cannot have)."""
     check_instance(number)
     sitl = cfg.section("sitl")
-    root = Path(sitl["state_directory"]).expanduser()
-    return SitlInstance(number=number, state_directory=root / str(number), system_id=number + 1,
-                        can_hub_port=sitl["can_hub_port"] + PORT_STRIDE * number,
+    if not sitl["state_directory"]:
+        raise ValueError("[sitl] state_directory must name a directory: SITL never uses the boat's state")
+    can_hub_port = sitl["can_hub_port"] + PORT_STRIDE * number
+    if can_hub_port > 65535:
+        raise ValueError(f"instance {number} would put the CAN hub on port {can_hub_port}, past 65535; "
+                         f"lower [sitl] can_hub_port or the instance")
+    return SitlInstance(number=number, state_directory=Path(sitl["state_directory"]).expanduser() / str(number),
+                        system_id=number + 1, can_hub_port=can_hub_port,
                         plant_control_port=PLANT_CONTROL_PORT + PORT_STRIDE * number)
