@@ -28,12 +28,15 @@ def configure(parser: argparse.ArgumentParser) -> None:
                              "`seaslug sitl` passes it)")
     parser.add_argument("--log-level", default="INFO", choices=["DEBUG", "INFO", "WARNING", "ERROR"],
                         help="log messages from this level up (default %(default)s)")
+    parser.add_argument("--check", action="store_true",
+                        help="dry run: check the configuration, listen to the CAN interface and open every "
+                             "MAVLink endpoint (radio included) for 2 s each, then exit without starting the "
+                             "control loop; exit code 0 only if all passed")
     add_clock_arguments(parser)
 
 
 def config_from_args(args: argparse.Namespace):
     """The configuration the options describe (ConfigError or ValueError says what is wrong)."""
-    from autopilot.log_retention import retention_from_config
     from seaslug.sitl_instance import sitl_instance
 
     overrides = overrides_from_args(args)
@@ -44,7 +47,6 @@ def config_from_args(args: argparse.Namespace):
     if args.out:
         overrides["mavlink"] = {"endpoints": [*cfg.section("mavlink")["endpoints"], *args.out]}
         cfg = load_config(args.config, overrides)
-    retention_from_config(cfg.section("log"))
     return cfg
 
 
@@ -77,6 +79,10 @@ def run(args: argparse.Namespace) -> int:
     except (ConfigError, ValueError) as exc:
         print(f"seaslug autopilot: {exc}", file=sys.stderr)
         return 2
+    if args.check:
+        from autopilot.check import run_checks
+
+        return run_checks(cfg)
     from canbus.bus import CanBusUnavailable
 
     try:
