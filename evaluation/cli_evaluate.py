@@ -9,6 +9,7 @@ from pathlib import Path
 
 from evaluation.arguments import param_assignment, positive_seconds
 from evaluation.runner import EvaluationError, EvaluationSpec, evaluate
+from sim.ocean import check_ocean_spec
 from survey.model import MissionError
 from survey.thesis_missions import THESIS_MISSION_NAMES
 
@@ -22,6 +23,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--sea-state", default="calm", choices=sorted(SEA_STATES),
                         help="plant sea-state preset (default %(default)s)")
     add_current_argument(parser)
+    parser.add_argument("--ocean", type=check_ocean_spec, default="flat", metavar="OCEAN",
+                        help="what the DST800/WSO100 sample: flat, shelf[:...], front[:...] or a NetCDF grid (default %(default)s)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the plant's disturbances and noise (default %(default)s)")
     parser.add_argument("--param", type=param_assignment, action="append", default=[], metavar="NAME=VALUE",
                         help="set an autopilot parameter before the run (repeatable; default: none)")
@@ -36,7 +39,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
 def spec_from_args(args: argparse.Namespace) -> EvaluationSpec:
     return EvaluationSpec(mission=args.mission, sea_state=args.sea_state, current_ne=tuple(args.current),
                           seed=args.seed, params=dict(args.param), horizon_s=args.horizon,
-                          log_dir=str(args.log) if args.log else None)
+                          log_dir=str(args.log) if args.log else None, ocean=args.ocean)
 
 
 def format_summary(summary: dict) -> str:

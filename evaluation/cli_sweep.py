@@ -12,6 +12,7 @@ from pathlib import Path
 
 from evaluation.arguments import positive_seconds
 from evaluation.sweep import SweepError, check_conditions, grid_conditions, parse_axis, parse_range, run_sweep, sampled_conditions
+from sim.ocean import check_ocean_spec
 
 MAX_LOCAL_WORKERS = 2  # this project's machines have two cores
 MAX_SERIES = 8         # more values of the second axis than this are drawn as one series
@@ -29,6 +30,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--range", action="append", default=[], metavar="AXIS=LOW:HIGH",
                         help="numeric axis range for --random (repeatable; default: none)")
     parser.add_argument("--sample-seed", type=int, default=0, help="seed of the random draw (default %(default)s)")
+    parser.add_argument("--ocean", type=check_ocean_spec, default="flat", metavar="OCEAN",
+                        help="ocean of every run: flat, shelf[:...], front[:...] or a NetCDF grid (default %(default)s)")
     parser.add_argument("--horizon", type=positive_seconds, default=None, metavar="S",
                         help="mission time limit of each run (default: until the mission completes)")
     parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
@@ -106,7 +109,8 @@ def run(args: argparse.Namespace) -> int:
 
     from evaluation.runner import EvaluationSpec
 
-    base = EvaluationSpec(mission=args.mission, current_ne=tuple(args.current), horizon_s=args.horizon)
+    base = EvaluationSpec(mission=args.mission, current_ne=tuple(args.current), horizon_s=args.horizon,
+                          ocean=args.ocean)
     try:
         conditions = conditions_from_args(args)
         check_conditions(base, conditions)

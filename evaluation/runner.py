@@ -49,6 +49,7 @@ class EvaluationSpec:
     params: dict[str, float] = field(default_factory=dict)
     horizon_s: float | None = None      # mission time limit; None = until complete (bounded)
     log_dir: str | None = None          # write the run's tlog there
+    ocean: str = "flat"                 # sim.ocean spec: what the DST800 and WSO100 sample
 
 
 @dataclass(frozen=True)
@@ -123,7 +124,7 @@ def make_plant(spec: EvaluationSpec, start: StartPoint):
     config = PlantConfig(start_lat_deg=start.lat, start_lon_deg=start.lon,
                          start_heading_rad=math.radians(start.heading_deg), sea_state=spec.sea_state,
                          current_north_mps=spec.current_ne[0], current_east_mps=spec.current_ne[1],
-                         rudder_calibrated=True)  # as after the pre-launch calibration the thesis' runs had
+                         ocean=spec.ocean, rudder_calibrated=True)  # as after the pre-launch calibration the thesis' runs had
     return Plant(config, seed=spec.seed)
 
 

@@ -18,6 +18,7 @@ from sim.config import EMULATED_NODES, PlantConfig
 from sim.control import TEXT_HELP, CommandError, parse_command_text
 from sim.environment import SEA_STATES
 from sim.faults import Fault
+from sim.ocean import check_ocean_spec
 from sim.vessel import SPEED_CURVES
 
 DEFAULT_CONTROL_PORT = 29537
@@ -88,6 +89,11 @@ def add_plant_arguments(parser) -> None:
     add("--gps-startup", type=float, default=PlantConfig.gps_startup_s, metavar="S",
         help="GPS start-up: no fix for the first half, 2-D for the second half (default %(default)s s)")
     add("--water-depth", type=float, default=PlantConfig.water_depth_m, metavar="M", help="depth the DST800 reads (default %(default)s m)")
+    add("--ocean", type=check_ocean_spec, default="flat", metavar="OCEAN",
+        help="the water and air the DST800 and WSO100 sample: flat (default: 20 m and 14 C everywhere, as the "
+             "thesis SITL), shelf[:NAME=VALUE,...] (sloping seeded floor, patchy surface), front[:NAME=VALUE,...] "
+             "(the shelf with a temperature front: strength, north, east, heading, width) or a NetCDF grid PATH.nc "
+             "on lat/lon (depth or elevation, optionally temperature and salinity); see sim/README.md")
     add("--no-swell-attitude", action="store_true", help="keep IMU roll and pitch at zero in a swell")
     add("--no-tokimec-gps", action="store_true",
         help="leave out the IMU node's 0x108-0x10A (only MAVLink TOKIMEC uses them): less to encode and decode")
@@ -111,7 +117,7 @@ def plant_config_from_args(args: argparse.Namespace) -> PlantConfig:
         speed_curve=args.speed_curve, rudder_deadband=args.rudder_deadband, rudder_resolution=args.rudder_resolution,
         rudder_calibrated=args.rudder == "calibrated", gps_latency_s=args.gps_latency,
         gps_antenna_forward_m=args.gps_antenna[0], gps_antenna_right_m=args.gps_antenna[1],
-        gps_startup_s=args.gps_startup, water_depth_m=args.water_depth,
+        gps_startup_s=args.gps_startup, water_depth_m=args.water_depth, ocean=args.ocean,
         roll_pitch_from_swell=not args.no_swell_attitude, tokimec_gps_frames=not args.no_tokimec_gps,
         solar=args.solar, solar_w=args.solar_w,
         emulate=frozenset(EMULATED_NODES) - set(args.no_emulate),

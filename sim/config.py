@@ -5,6 +5,7 @@ import math
 from dataclasses import dataclass, field
 
 from sim.environment import SEA_STATES
+from sim.ocean import parse_ocean_spec
 from sim.vessel import SPEED_CURVES, WHEELBASE_M
 
 # Start of the thesis' SITL (`simulation_constants.m` initial_LL), heading north.
@@ -41,6 +42,7 @@ class PlantConfig:
     air_temperature_c: float = 16.0
     air_pressure_pa: float = 101_600.0
     humidity_ratio: float = 0.75
+    ocean: str = "flat"                    # sim.ocean spec: flat, shelf[:...], front[:...] or a NetCDF grid
     roll_pitch_from_swell: bool = True
     tokimec_gps_frames: bool = True        # 0x108-0x10A; only MAVLink TOKIMEC uses them (off = faster lockstep)
     solar: bool = False
@@ -75,6 +77,7 @@ class PlantConfig:
                 raise ValueError(f"{name} must be within -40..60 degC, got {value!r}")
         if not (math.isfinite(self.air_pressure_pa) and 80_000.0 <= self.air_pressure_pa <= 110_000.0):
             raise ValueError(f"air_pressure_pa must be within 80000..110000 Pa, got {self.air_pressure_pa!r}")
+        parse_ocean_spec(self.ocean)
         if self.solar_w < 0.0:
             raise ValueError(f"solar_w must not be negative, got {self.solar_w!r}")
         if not (0.0 <= self.gps_latency_s <= 10.0):

@@ -30,6 +30,7 @@ from sim.nodes.power_node import PowerNode
 from sim.nodes.rc_node import RcNode, Transmitter
 from sim.nodes.rudder_node import RudderNode
 from sim.nodes.wso100 import Wso100Node
+from sim.ocean import FlatOcean, make_ocean
 from sim.power import PowerModel
 from sim.presence import Presence, owner_of
 from sim.propulsion import Acs300Drive
@@ -83,6 +84,8 @@ class Plant:
         self.config = config
         self.seed = seed
         self.ltp = LocalTangentPlane(config.start_lat_deg, config.start_lon_deg)
+        self.ocean = make_ocean(config.ocean, self.ltp, FlatOcean(config.water_depth_m, config.water_temperature_c,
+                                                                  config.air_temperature_c, config.air_pressure_pa), seed)
         self.vessel = VesselState(heading_rad=math.remainder(config.start_heading_rad, math.tau))
         self.kinematics = VesselKinematics(self.vessel, config.wheelbase_m)
         self.env = Environment(sea_state(config.sea_state), config.current_north_mps, config.current_east_mps,

@@ -1,5 +1,6 @@
 """Maretron WSO100 air and wind sensor: 130306 apparent wind at 10 Hz, 130311 temperature, humidity and
-pressure at 2 Hz."""
+pressure at 2 Hz: the sea state's wind (`sim.environment`, what also pushes the boat) and the plant's
+ocean air (`sim.ocean`) at the boat's position."""
 from __future__ import annotations
 
 import math
@@ -43,9 +44,9 @@ class Wso100Node:
             out.extend(pgn_frames(t, 130306, {"sid": self.sid, "windSpeed": speed, "windAngle": angle,
                                               "reference": APPARENT}, WSO100_ADDRESS))
         if self.air_schedule.pattern[phase]:
-            cfg = plant.config
+            air = plant.ocean.sample(*plant.truth_latlon())
             out.extend(pgn_frames(t, 130311, {
                 "sid": self.sid, "temperatureSource": OUTSIDE_TEMPERATURE, "humiditySource": OUTSIDE_HUMIDITY,
-                "temperature": cfg.air_temperature_c + KELVIN, "humidity": cfg.humidity_ratio,
-                "atmosphericPressure": cfg.air_pressure_pa,
+                "temperature": air.air_temperature_c + KELVIN, "humidity": plant.config.humidity_ratio,
+                "atmosphericPressure": air.air_pressure_pa,
             }, WSO100_ADDRESS))
