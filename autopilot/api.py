@@ -22,6 +22,7 @@ class Mode(enum.Enum):
     HOLD = "hold"       # actuators neutral, position not held (a boat drifts)
     AUTO = "auto"       # L2+ mission following
     RETURN = "return"   # navigate to home, then hold
+    GUIDED = "guided"   # go to a point the ground station names, then keep station there
     FAULT = "fault"     # rudder centred then disabled, propeller disabled; leave via MANUAL only
 
 
@@ -321,7 +322,7 @@ class VehicleCore(Protocol):
 
     def emergency_stop(self, t: float) -> CommandResult: ...
 
-    def start_mission(self, t: float, first_seq: int = 0) -> CommandResult: ...
+    def start_mission(self, t: float, first_seq: int = 0, resume: bool = False) -> CommandResult: ...
 
     def set_current_waypoint(self, t: float, seq: int) -> CommandResult: ...
 

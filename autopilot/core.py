@@ -48,8 +48,15 @@ MAX_DT = 0.1        # a longer gap (a stalled shell) is integrated as this, not 
 CORNER_LOOKOUT_M = 40.0
 CORNER_MAX_OFFSET_M = 2.0
 CORNER_MAX_COURSE_OFFSET = math.radians(15.0)
+STATION_DRIFT_FACTOR = 2.0   # Guided keeps station within this many WP_SWITCH_DIST of its point
 _OUTLIERS = frozenset({FixVerdict.SLEW, FixVerdict.ZERO, FixVerdict.OUT_OF_RANGE})
 SEVERITY_EMERGENCY, SEVERITY_CRITICAL, SEVERITY_WARNING, SEVERITY_NOTICE, SEVERITY_INFO = 0, 2, 4, 5, 6
+
+
+def item_number(seq: int) -> int:
+    """How operators count mission items in texts: from 1, as QGC's Plan view and Mission Planner number
+    them (their item 0 is home), whatever the MAVLink identity's sequence numbers are."""
+    return seq + 1
 
 
 class _Gains:
@@ -84,6 +91,7 @@ class _Gains:
             stall_rudder_error=math.radians(g("STALL_RUD_ERR")), stall_prop_rpm=g("STALL_PROP_RPM"))
         self.startup_fixes = int(g("GPS_STARTUP_FIX"))
         self.slew_limit = g("GPS_SLEW_LIMIT")
+        self.goto_max_dist = g("GOTO_MAX_DIST")
 
 
 class AutopilotCore:
@@ -145,7 +153,10 @@ class AutopilotCore:
         self.return_leg: tuple[float, float, float, float] | None = None
         self.goto_target: tuple[float, float] | None = None
         self.goto_origin = (math.nan, math.nan)
-        self.next_start_seq = 0
+        self.goto_arrived = False
+        self.next_start_seq: int | None = None   # a waypoint chosen to start the next Auto from
+        self.sequence_revision = -1              # the mission revision the sequencer was started on
+        self.mission_interrupted = False         # Auto was left with the mission under way
         # health
         self.active_triggers: frozenset[str] = frozenset()
         self.fault_reasons: tuple[str, ...] = ()
@@ -294,7 +305,7 @@ class AutopilotCore:
     def measured_rudder(self) -> float:
         return self.sensors.rudder_angle_rad
 
-    def auto_readiness(self, t: float) -> str:
+    def auto_readiness(self, t: float, require_armed: bool = True) -> str:
         missing = self.faults.core_missing(self.sensors, t, self._g.limits.sensor_timeout)
         if missing:
             return f"core subsystems not ready: {', '.join(missing)}"
@@ -302,21 +313,24 @@ class AutopilotCore:
             return "no GPS position fix yet"
         if self.active_triggers:
             return f"fault triggers active: {', '.join(sorted(self.active_triggers))}"
-        if not self.armed:
+        if require_armed and not self.armed:
             return "actuators are disabled (disarmed)"
         return ""
 
     def begin_mission(self, t: float) -> str:
-        if self.goto_target is not None:
+        interrupted, self.mission_interrupted = self.mission_interrupted, False
+        if self.sequencer.active and not interrupted:
+            return ""   # start_mission began it just before entering Auto
+        if interrupted and self.next_start_seq is None and self.sequence_revision == self.mission.revision:
+            # A mission left for Hold, Guided or Manual resumes at its current waypoint, on its leg.
+            self._apply_actions(t, self.sequencer.jump_to(self.sequencer.current_seq, (self.north, self.east),
+                                                          self._g.loop))
             return ""
-        if self.sequencer.active:
-            return ""
-        first, self.next_start_seq = self.next_start_seq, 0
+        first, self.next_start_seq = self.next_start_seq or 0, None
+        self.sequencer.stop()
         return self._start_sequence(t, first)
 
     def follow_mission(self, t: float) -> Demand:
-        if self.goto_target is not None:
-            return self._follow_goto(t)
         if not self.sequencer.active:
             return NEUTRAL
         leg = self.sequencer.leg()
@@ -398,11 +412,25 @@ class AutopilotCore:
             return NEUTRAL
         return self._steer(wp0_n, wp0_e, home_n, home_e)
 
-    def _follow_goto(self, t: float) -> Demand:
+    def follow_guided(self, t: float) -> Demand:
+        """Steer to the go-to point; there, keep station: drift with the actuators neutral and go back
+        when the boat has drifted twice WP_SWITCH_DIST away (a boat cannot stand still)."""
+        if self.goto_target is None:
+            return NEUTRAL
         target_n, target_e = self.goto_target
-        if math.hypot(target_n - self.north, target_e - self.east) <= self._g.switch_dist:
-            self.goto_target = None
-            self._switch_mode(t, Mode.HOLD, "Reposition point reached; holding", SEVERITY_NOTICE)
+        distance = math.hypot(target_n - self.north, target_e - self.east)
+        if self.goto_arrived:
+            if distance <= STATION_DRIFT_FACTOR * self._g.switch_dist:
+                return NEUTRAL
+            self.goto_arrived = False
+            self.goto_origin = (self.north, self.east)
+            self._event(t, EventKind.INFO, f"Drifted {distance:.0f} m from the go-to point; going back",
+                        SEVERITY_INFO)
+        elif distance <= self._g.switch_dist:
+            self.goto_arrived = True
+            self.aim = (math.nan, math.nan)
+            self.crosstrack = self.a_cmd = 0.0
+            self._event(t, EventKind.INFO, "Reached the go-to point; keeping station", SEVERITY_NOTICE)
             return NEUTRAL
         return self._steer(self.goto_origin[0], self.goto_origin[1], target_n, target_e)
 
@@ -484,24 +512,26 @@ class AutopilotCore:
         self.corner = None
         actions = self.sequencer.start(items, points, (self.north, self.east), first_seq, self._g.loop,
                                        self._g.init_point)
+        self.sequence_revision = self.mission.revision
+        self.mission_interrupted = False
         self._apply_actions(t, actions)
         return ""
 
     def _apply_actions(self, t: float, actions: list[Action]) -> None:
         for action in actions:
             if action.kind is ActionKind.CURRENT:
-                self._event(t, EventKind.MISSION_CURRENT, f"Heading to waypoint {action.seq}", SEVERITY_INFO,
+                self._event(t, EventKind.MISSION_CURRENT, f"Heading to waypoint {item_number(action.seq)}", SEVERITY_INFO,
                             seq=action.seq)
             elif action.kind is ActionKind.REACHED:
-                self._event(t, EventKind.WAYPOINT_REACHED, f"Reached waypoint {action.seq}", SEVERITY_INFO,
+                self._event(t, EventKind.WAYPOINT_REACHED, f"Reached waypoint {item_number(action.seq)}", SEVERITY_INFO,
                             seq=action.seq)
             elif action.kind is ActionKind.SPEED:
                 self._apply_speed_item(t, action.item)
             elif action.kind is ActionKind.RETURN:
-                going = self._switch_mode(t, Mode.RETURN, f"Mission item {action.seq}: return to launch",
+                going = self._switch_mode(t, Mode.RETURN, f"Mission item {item_number(action.seq)}: return to launch",
                                           SEVERITY_NOTICE)
                 if not going.accepted:
-                    self._switch_mode(t, Mode.HOLD, f"Mission item {action.seq}: cannot return "
+                    self._switch_mode(t, Mode.HOLD, f"Mission item {item_number(action.seq)}: cannot return "
                                       f"({going.reason}); holding", SEVERITY_WARNING)
             elif action.kind is ActionKind.COMPLETE:
                 if action.loop:
@@ -517,7 +547,7 @@ class AutopilotCore:
         if item.param3 != NO_CHANGE:
             self.mission_throttle_override = item.param3 / 100.0
             self.speed_setpoint = math.nan
-        self._event(t, EventKind.INFO, f"Mission item {item.seq}: speed {item.param2:g} m/s, "
+        self._event(t, EventKind.INFO, f"Mission item {item_number(item.seq)}: speed {item.param2:g} m/s, "
                     f"throttle {item.param3:g} %", SEVERITY_INFO, seq=item.seq)
 
     def _set_speed_setpoint(self, speed: float, ground: bool) -> None:
@@ -534,8 +564,10 @@ class AutopilotCore:
         old = self.mode
         old.exit(self, t)
         if old.mode is Mode.AUTO and mode is not Mode.AUTO:
-            self.goto_target = None
             self.corner = None
+            self.mission_interrupted = self.sequencer.active
+        if old.mode is Mode.GUIDED and mode is not Mode.GUIDED:
+            self.goto_target = None
         if old.is_autopilot_mode and not new.is_autopilot_mode:
             self.aim = (math.nan, math.nan)
             self.steer_leg = None
@@ -555,8 +587,6 @@ class AutopilotCore:
         if self.mode.mode is Mode.FAULT and mode is not Mode.MANUAL:
             return self._refuse(t, Refusal.DENIED, "leave Fault by switching to Manual first")
         leaving_fault = self.mode.mode is Mode.FAULT
-        if mode is Mode.AUTO:
-            self.sequencer.stop()  # a fresh Auto starts the mission from its beginning
         result = self._switch_mode(t, mode, f"Mode {mode.value}")
         if not result.accepted:
             return self._refuse(t, result.refusal, result.reason)
@@ -567,7 +597,13 @@ class AutopilotCore:
             self.output.request_drive_fault_clear()  # a stalled drive latches its fault (firmware_facts §1.2)
         return result
 
-    def start_mission(self, t: float, first_seq: int = 0) -> CommandResult:
+    def start_mission(self, t: float, first_seq: int = 0, resume: bool = False) -> CommandResult:
+        """Start at `first_seq`; with `resume`, a mission left for Hold, Guided or Manual goes on at its
+        current waypoint instead (ArduPilot's MISSION_START with MIS_RESTART 0, what QGC's button sends)."""
+        if resume and self.mode.mode is not Mode.AUTO and self.mission_interrupted and self.next_start_seq is None \
+                and self.sequence_revision == self.mission.revision:
+            result = self._switch_mode(t, Mode.AUTO, "Mode auto (mission resumed)")
+            return result if result.accepted else self._refuse(t, result.refusal, result.reason)
         items = self.mission.items()
         if not 0 <= first_seq < max(len(items), 1) or not items:
             return self._refuse(t, Refusal.INVALID, f"no mission item {first_seq} (mission has {len(items)})")
@@ -576,7 +612,7 @@ class AutopilotCore:
         reason = self.auto_readiness(t)
         if reason:
             return self._refuse(t, Refusal.TEMPORARILY_REJECTED, reason)
-        self.goto_target = None
+        self.next_start_seq = None
         if self.mode.mode is Mode.AUTO:
             reason = self._start_sequence(t, first_seq)
             return self._refuse(t, Refusal.TEMPORARILY_REJECTED, reason) if reason else CommandResult.ok()
@@ -598,7 +634,7 @@ class AutopilotCore:
             self._apply_actions(t, self.sequencer.jump_to(seq, (self.north, self.east), self._g.loop))
         else:
             self.next_start_seq = seq  # used when Auto is next entered
-            self._event(t, EventKind.MISSION_CURRENT, f"Waypoint {seq} will be first", SEVERITY_INFO, seq=seq)
+            self._event(t, EventKind.MISSION_CURRENT, f"Waypoint {item_number(seq)} will be first", SEVERITY_INFO, seq=seq)
         return CommandResult.ok()
 
     def set_manual_input(self, t: float, rudder: float, throttle: float) -> CommandResult:
@@ -665,15 +701,18 @@ class AutopilotCore:
         reason = self.auto_readiness(t)
         if reason:
             return self._refuse(t, Refusal.TEMPORARILY_REJECTED, reason)
-        self.sequencer.stop()
-        self.goto_target = self.frame.to_local(lat_deg, lon_deg)
-        self.goto_origin = (self.north, self.east)
-        if self.mode.mode is not Mode.AUTO:
-            result = self._switch_mode(t, Mode.AUTO, "Mode auto (reposition)")
+        target = self.frame.to_local(lat_deg, lon_deg)
+        distance = math.hypot(target[0] - self.north, target[1] - self.east)
+        if distance > self._g.goto_max_dist:
+            return self._refuse(t, Refusal.DENIED, f"go-to point is {distance:.0f} m away, farther than "
+                                f"GOTO_MAX_DIST {self._g.goto_max_dist:g} m")
+        if self.mode.mode is not Mode.GUIDED:
+            result = self._switch_mode(t, Mode.GUIDED, "Mode guided (go to)")
             if not result.accepted:
-                self.goto_target = None
                 return self._refuse(t, result.refusal, result.reason)
-        self._event(t, EventKind.INFO, f"Going to {lat_deg:.7f}, {lon_deg:.7f}, then holding", SEVERITY_INFO)
+        self.goto_target, self.goto_origin, self.goto_arrived = target, (self.north, self.east), False
+        self._event(t, EventKind.INFO, f"Going to {lat_deg:.7f}, {lon_deg:.7f} ({distance:.0f} m), "
+                    "then keeping station", SEVERITY_INFO)
         return CommandResult.ok()
 
     def start_rudder_calibration(self, t: float) -> CommandResult:

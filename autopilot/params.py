@@ -72,6 +72,9 @@ PARAMETERS: tuple[ParamSpec, ...] = (
     ParamSpec("CORNER_LEAD", 2.0, 0.0, 10.0, "s",
               "A planned corner starts this much earlier than its table says: the age of the position "
               "estimate (GPS latency) plus the rudder's delay."),
+    ParamSpec("GOTO_MAX_DIST", 1000.0, 10.0, 20000.0, "m",
+              "Guided mode refuses a go-to point farther than this from the boat: the operator "
+              "must be able to watch it get there (thesis §2.7)."),
     ParamSpec("MIS_END_ACTION", 0, 0, 1, "",
               "After the last waypoint: 0 = Hold, 1 = loop back to the first waypoint.",
               integer=True),
@@ -144,8 +147,8 @@ class ParameterStore:
             return f"{name}: value {value} must be a whole number"
         if not spec.minimum <= value <= spec.maximum:
             return f"{name}: value {value:g} out of range {spec.minimum:g}..{spec.maximum:g} {spec.units}".rstrip()
-        # Return navigates autonomously too, so it locks the same parameters as Auto.
-        if spec.locked_in_auto and mode in (Mode.AUTO, Mode.RETURN) and value != self._values[i]:
+        # Return and Guided navigate autonomously too, so they lock the same parameters as Auto.
+        if spec.locked_in_auto and mode in (Mode.AUTO, Mode.RETURN, Mode.GUIDED) and value != self._values[i]:
             return f"{name} cannot be changed in {mode.value} mode"
         return ""
 

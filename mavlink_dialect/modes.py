@@ -35,6 +35,7 @@ class SeaSlugMode(enum.IntEnum):
     AUTO = 2
     RETURN = 3
     FAULT = 4
+    GUIDED = 5
 
 
 @dataclass(frozen=True)
@@ -53,7 +54,7 @@ class ModeInfo:
         return 0 if self.user_selectable else MODE_PROPERTY_NOT_USER_SELECTABLE
 
 
-ROVER_MANUAL, ROVER_HOLD, ROVER_AUTO, ROVER_RTL = 0, 4, 10, 11
+ROVER_MANUAL, ROVER_HOLD, ROVER_AUTO, ROVER_RTL, ROVER_GUIDED = 0, 4, 10, 11, 15
 
 MODE_TABLE: tuple[ModeInfo, ...] = (
     ModeInfo(SeaSlugMode.MANUAL, "Manual", ROVER_MANUAL, STANDARD_MODE_NON_STANDARD, True, False, True),
@@ -61,6 +62,8 @@ MODE_TABLE: tuple[ModeInfo, ...] = (
     ModeInfo(SeaSlugMode.HOLD, "Hold", ROVER_HOLD, STANDARD_MODE_NON_STANDARD, True, False, False),
     ModeInfo(SeaSlugMode.AUTO, "Auto", ROVER_AUTO, STANDARD_MODE_MISSION, True, True, False),
     ModeInfo(SeaSlugMode.RETURN, "RTL", ROVER_RTL, STANDARD_MODE_SAFE_RECOVERY, True, True, False),
+    # MAV_STANDARD_MODE has no "go to a point" mode.
+    ModeInfo(SeaSlugMode.GUIDED, "Guided", ROVER_GUIDED, STANDARD_MODE_NON_STANDARD, True, True, False),
     ModeInfo(SeaSlugMode.FAULT, "Fault", ROVER_HOLD, STANDARD_MODE_NON_STANDARD, False, False, False),
 )
 

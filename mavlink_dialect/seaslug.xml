@@ -22,6 +22,7 @@
       <entry value="2" name="SEASLUG_MODE_AUTO"><description>Follow the mission with the onboard controller.</description></entry>
       <entry value="3" name="SEASLUG_MODE_RETURN"><description>Return to the launch point (return-to-base protocol).</description></entry>
       <entry value="4" name="SEASLUG_MODE_FAULT"><description>A fault stopped autonomous control; actuators neutral.</description></entry>
+      <entry value="5" name="SEASLUG_MODE_GUIDED"><description>Go to a point named by the ground station, then keep station there.</description></entry>
     </enum>
     <enum name="SEASLUG_GPS_NEW_DATA" bitmask="true">
       <description>Which GPS quantities were new on this control tick (thesis newData bitfield).</description>

@@ -35,8 +35,10 @@ class AnnouncementService:
         if event.kind is EventKind.WAYPOINT_REACHED and isinstance(seq, int):
             out.append(Outgoing(self.ctx.mav.mission_item_reached_encode(seq + offset)))
             self._next_report = t + NAV_REPORT_PERIOD_S
-        if event.kind is EventKind.REFUSAL and event.text in self.ctx.announced_refusals:
-            return out   # the requester already got this reason with its ACK
+        if event.kind is EventKind.REFUSAL:
+            if event.text not in self.ctx.announced_refusals:   # else the requester got it with its ACK
+                out.extend(self.ctx.limited_text(t, ("refusal", event.text), event.text, severity=event.severity))
+            return out
         if event.text:
             out.extend(self.ctx.statustext(event.text, event.severity))
         return out

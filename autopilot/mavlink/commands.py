@@ -1,11 +1,14 @@
 """Command protocol (mavlink.io command.md): COMMAND_LONG and COMMAND_INT, each answered by COMMAND_ACK.
 
 A core `Refusal` becomes a MAV_RESULT (INVALID -> DENIED: MAVLink has no separate code for bad
-parameters) and its reason a STATUSTEXT. Commands we do not implement are UNSUPPORTED. The legacy
-SET_MODE message is acknowledged too (COMMAND_ACK with command = 11, as ArduPilot does).
+parameters) and its reason a STATUSTEXT, at most once a minute per command and reason (the ACK
+answers every try). Commands and messages we do not implement are UNSUPPORTED with no STATUSTEXT,
+as ArduPilot answers them: QGC asks for cameras, gimbals and component metadata at every connect. The
+legacy SET_MODE message is acknowledged too (COMMAND_ACK with command = 11, as ArduPilot does).
 
 Rudder calibration is MAV_CMD_PREFLIGHT_CALIBRATION with param7 = 1 (the actuator-calibration slot);
-the SeaSlug has no gyro, compass, baro, radio or accelerometer calibration to run.
+the SeaSlug has no gyro, compass, baro, radio or accelerometer calibration to run. All parameters 0
+(QGC's Sensors page sends it to end any calibration) is accepted: nothing is running.
 """
 from __future__ import annotations
 
@@ -122,7 +125,7 @@ class CommandService:
             return []
         command = Command(MSG_ID_SET_MODE, (msg.base_mode, msg.custom_mode, 0, 0, 0, 0, 0), None,
                           (msg.get_srcSystem(), msg.get_srcComponent()), peer)
-        return self._answer(command, self._mode_request(t, msg.base_mode, msg.custom_mode))
+        return self._answer(t, command, self._mode_request(t, msg.base_mode, msg.custom_mode))
 
     def _run(self, t: float, command: Command) -> list[Outgoing]:
         handler = self.handlers.get(command.command)
@@ -130,9 +133,9 @@ class CommandService:
             reply = _refuse(Refusal.UNSUPPORTED, f"command {command.command} is not supported")
         else:
             reply = handler(t, command)
-        return self._answer(command, reply)
+        return self._answer(t, command, reply)
 
-    def _answer(self, command: Command, reply: Reply) -> list[Outgoing]:
+    def _answer(self, t: float, command: Command, reply: Reply) -> list[Outgoing]:
         m = self.ctx.mavlink
         result = reply.result
         code = m.MAV_RESULT_ACCEPTED if result.accepted else getattr(m, REFUSAL_RESULTS[result.refusal])
@@ -141,8 +144,11 @@ class CommandService:
         if result.accepted:
             out += [Outgoing(msg, command.peer) for msg in reply.messages]
             out += [Outgoing(msg) for msg in reply.broadcast]
+        elif result.refusal is Refusal.UNSUPPORTED:
+            self.ctx.announced_refusals.add(result.reason)
         elif result.reason:
-            out += self.ctx.refusal_text("Command refused", result.reason, command.peer)
+            out += self.ctx.refusal_text(t, "Command refused", result.reason, command.peer,
+                                         kind=(command.command, result.reason))
         return out
 
     # --- modes, arming, mission ---
@@ -180,7 +186,8 @@ class CommandService:
         if not math.isfinite(first) or first != int(first) or first < 0:
             return _refuse(Refusal.INVALID, f"mission start item {first:g} is not a sequence number")
         offset = self.ctx.profile.mission_seq_offset
-        return Reply(self.ctx.core.start_mission(t, max(int(first) - offset, 0)))
+        # param1 0 names no item: an interrupted mission resumes, as ArduPilot does it
+        return Reply(self.ctx.core.start_mission(t, max(int(first) - offset, 0), resume=first == 0))
 
     def _set_mission_current(self, t: float, c: Command) -> Reply:
         result = self.missions.set_current(t, c.p[1])
@@ -232,8 +239,11 @@ class CommandService:
     # --- calibration and storage ---
     def _calibration(self, t: float, c: Command) -> Reply:
         others = [c.p[i] for i in range(1, 7)]
-        if c.p[7] == 1 and all(value == 0 for value in others):
-            return Reply(self.ctx.core.start_rudder_calibration(t))
+        if all(value == 0 for value in others):
+            if c.p[7] == 1:
+                return Reply(self.ctx.core.start_rudder_calibration(t))
+            if c.p[7] == 0:
+                return _ok()
         return _refuse(Refusal.UNSUPPORTED, "only rudder calibration exists (PREFLIGHT_CALIBRATION param7 = 1)")
 
     def _storage(self, t: float, c: Command) -> Reply:

@@ -10,6 +10,11 @@ from mavlink_dialect.modes import SeaSlugMode
 from .profiles import IdentityProfile
 
 STATUSTEXT_CHUNK = 50  # STATUSTEXT.text length; longer texts go out as chunks sharing an id
+# A refusal is answered every time (COMMAND_ACK, MISSION_ACK, PARAM_VALUE), but its STATUSTEXT goes out
+# at most once per kind in this period: QGC lists each one in red, and on a 57600 radio the echo of a
+# request QGC repeats costs bandwidth too.
+REFUSAL_TEXT_PERIOD_S = 60.0
+REFUSAL_KINDS_KEPT = 256
 
 SEVERITY_WARNING = 4
 SEVERITY_INFO = 6
@@ -46,14 +51,28 @@ class ServiceContext:
         self.system_id = system_id
         self.component_id = component_id
         self._text_id = 0
+        self._refusal_text_t: dict[Hashable, float] = {}   # kind -> when its text last went out
         # Core refusal reasons a service already told the requester this step; the core's matching
         # REFUSAL event is then not announced a second time.
         self.announced_refusals: set[str] = set()
 
-    def refusal_text(self, prefix: str, reason: str, to: Hashable | None = None) -> list[Outgoing]:
-        """STATUSTEXT (warning) for a refusal whose reason came from the core."""
+    def refusal_text(self, t: float, prefix: str, reason: str, to: Hashable | None = None,
+                     kind: Hashable | None = None) -> list[Outgoing]:
+        """STATUSTEXT (warning) for a refusal whose reason came from the core, unless one of the same
+        kind (default: the same text) went out within REFUSAL_TEXT_PERIOD_S."""
         self.announced_refusals.add(reason)
-        return self.statustext(f"{prefix}: {reason}", SEVERITY_WARNING, to)
+        return self.limited_text(t, (prefix, reason) if kind is None else kind, f"{prefix}: {reason}", to)
+
+    def limited_text(self, t: float, kind: Hashable, text: str, to: Hashable | None = None,
+                     severity: int = SEVERITY_WARNING) -> list[Outgoing]:
+        """STATUSTEXT at most once per `kind` per REFUSAL_TEXT_PERIOD_S of the services' time."""
+        last = self._refusal_text_t.get(kind)
+        if last is not None and t - last < REFUSAL_TEXT_PERIOD_S:
+            return []
+        if len(self._refusal_text_t) >= REFUSAL_KINDS_KEPT:
+            self._refusal_text_t = {k: v for k, v in self._refusal_text_t.items() if t - v < REFUSAL_TEXT_PERIOD_S}
+        self._refusal_text_t[kind] = t
+        return self.statustext(text, severity, to)
 
     def addressed_to_us(self, target_system: int, target_component: int | None = None) -> bool:
         """MAVLink addressing: 0 is broadcast; anything else must be our id."""

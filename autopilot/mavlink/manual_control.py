@@ -103,7 +103,7 @@ class ManualControlService:
         if pressed & CALIBRATION_BUTTON:
             result = self.ctx.core.start_rudder_calibration(t)
             if not result.accepted:
-                out += self.ctx.refusal_text("Rudder calibration refused", result.reason, peer)
+                out += self.ctx.refusal_text(t, "Rudder calibration refused", result.reason, peer)
         return out
 
     def tick(self, t: float, mode: Mode) -> list[Outgoing]:
@@ -125,5 +125,5 @@ class ManualControlService:
             self._core_refusal_announced = False
         elif not self._core_refusal_announced:
             self._core_refusal_announced = True
-            return self.ctx.refusal_text("Joystick input refused", result.reason)
+            return self.ctx.refusal_text(t, "Joystick input refused", result.reason)
         return []

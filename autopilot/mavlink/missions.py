@@ -212,7 +212,7 @@ class MissionService:
         if result.accepted:
             return [self._ack(partner, peer, m.MAV_MISSION_ACCEPTED, mission_type)]
         return [self._ack(partner, peer, m.MAV_MISSION_ERROR, mission_type),
-                *self.ctx.refusal_text("Go-to refused", result.reason, peer)]
+                *self.ctx.refusal_text(t, "Go-to refused", result.reason, peer)]
 
     def _finish(self, partner: tuple[int, int], peer: Hashable, mission_type: int, change: Any,
                 last_seq: int) -> list[Outgoing]:

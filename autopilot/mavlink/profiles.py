@@ -39,6 +39,10 @@ class IdentityProfile:
     mission_seq_offset: int        # 1 when MAVLink mission item 0 is home (ArduPilot), else 0
     param_encoding_capability: int  # all values are REAL32, so both encodings read the same bytes
     compat_params: tuple[CompatParam, ...]
+    # AVAILABLE_MODES / CURRENT_MODE carry MAV_STANDARD_MODE numbers. QGC renames a standard mode
+    # ("Mission", "Safe Recovery"), but its ArduPilot plugin switches modes by ArduRover name ("Auto",
+    # "RTL", "Guided") for its Fly-view buttons, so the rover identity reports them all non-standard.
+    standard_mode_numbers: bool
 
 
 def _rover_compat_params() -> tuple[CompatParam, ...]:
@@ -75,21 +79,34 @@ def _rover_compat_params() -> tuple[CompatParam, ...]:
         params += [CompatParam(f"COMPASS_OFS{n}_{axis}", 0.0, "no such compass") for axis in "XYZ"]
     params += [CompatParam(f"INS_ACCOFFS_{axis}", 0.001, heading) for axis in "XYZ"]
     slots = (modes.ROVER_MANUAL, modes.ROVER_HOLD, modes.ROVER_AUTO, modes.ROVER_RTL,
-             modes.ROVER_HOLD, modes.ROVER_MANUAL)
-    slot_meaning = "SeaSlug modes are chosen from the ground station: Manual, Hold, Auto, RTL"
-    params += [CompatParam(f"FLTMODE{i}", slot, slot_meaning) for i, slot in enumerate(slots, 1)]
+             modes.ROVER_GUIDED, modes.ROVER_MANUAL)
+    slot_meaning = "SeaSlug modes are chosen from the ground station: Manual, Hold, Auto, RTL, Guided"
+    # ArduRover's names (QGC's Flight Modes page reads MODE1..6 and MODE_CH, then RC6..16_OPTION)
+    params += [CompatParam(f"MODE{i}", slot, slot_meaning) for i, slot in enumerate(slots, 1)]
+    params += [CompatParam("MODE_CH", 8, slot_meaning)]
+    params += [CompatParam(f"RC{channel}_OPTION", 0, no_rc) for channel in range(6, 17)]
+    params += [CompatParam("AHRS_ORIENTATION", 0, "the Tokimec IMU is mounted in its standard orientation")]
+    # One monitored bank, the one BATTERY_STATUS reports: the actuator bank, measured by the power node
+    # (PGN 127508). The 12 V electronics bank is not measured on the bus.
+    no_analog = "no analog sensing: the power node measures the actuator bank and reports it on CAN"
     params += [
-        CompatParam("MODE_CH", 8, slot_meaning),
-        CompatParam("BATT_MONITOR", 4, "electronics bank: voltage and current measured by the primary"),
-        CompatParam("BATT2_MONITOR", 4, "actuator bank: voltage and current from the power node (PGN 127508)"),
+        CompatParam("BATT_MONITOR", 4, "actuator bank: voltage and current from the power node (PGN 127508)"),
+        CompatParam("BATT_CAPACITY", 220_000, "actuator bank: four 220 Ah 6 V batteries in series (thesis §2.3)"),
+        CompatParam("BATT_ARM_VOLT", 0, "arming does not check the battery voltage"),
+        CompatParam("BATT_VOLT_PIN", -1, no_analog),
+        CompatParam("BATT_CURR_PIN", -1, no_analog),
+        CompatParam("BATT_VOLT_MULT", 1, no_analog),
+        CompatParam("BATT_AMP_PERVLT", 0, no_analog),
+        CompatParam("BATT_AMP_OFFSET", 0, no_analog),
+        CompatParam("BATT2_MONITOR", 0, "the 12 V electronics bank is not measured on the bus"),
     ]
     return tuple(params)
 
 
 ROVER = IdentityProfile("rover", MAV_AUTOPILOT_ARDUPILOTMEGA, 1,
-                        MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_C_CAST, _rover_compat_params())
+                        MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_C_CAST, _rover_compat_params(), False)
 GENERIC = IdentityProfile("generic", MAV_AUTOPILOT_GENERIC, 0,
-                          MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_BYTEWISE, ())
+                          MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_BYTEWISE, (), True)
 
 PROFILES = {profile.name: profile for profile in (ROVER, GENERIC)}
 

@@ -19,6 +19,7 @@ import mavlink_dialect
 from .announcements import AnnouncementService, heartbeat_on_event, mission_current_on_event
 from .commands import CommandService
 from .context import SEVERITY_WARNING, Outgoing, ServiceContext
+from .ftp import FtpService
 from .identity import IdentityService
 from .manual_control import ManualControlService
 from .missions import MissionService
@@ -44,6 +45,7 @@ class MavlinkServices:
         self.commands = CommandService(self.ctx, self.identity, self.telemetry, self.missions, self.parameters)
         self.manual = ManualControlService(self.ctx)
         self.announcements = AnnouncementService(self.ctx)
+        self.ftp = FtpService(self.ctx)
         self.ignored = 0     # received messages no service handles (BAD_DATA included)
         self.malformed = 0   # handled messages refused because a field could not be used
         self._home: tuple[float, float] | None = None
@@ -66,6 +68,7 @@ class MavlinkServices:
             "PARAM_SET": self.parameters.handle_set,
             "REQUEST_DATA_STREAM": self.telemetry.handle_request_data_stream,
             "MANUAL_CONTROL": self.manual.handle,
+            "FILE_TRANSFER_PROTOCOL": self.ftp.handle,
         }
         # Mission messages are addressed; the others check their own target fields.
         self._mission_messages = {name for name in self._handlers if name.startswith("MISSION_")}
@@ -90,6 +93,7 @@ class MavlinkServices:
     def tick(self, t: float) -> list[Outgoing]:
         out: list[Outgoing] = []
         snap = self.core.snapshot()
+        self.identity.update_under_way(t, snap)
         beat_now = mission_current_now = False
         for event in self.core.drain_events():
             out += self.announcements.on_event(t, event, snap)
@@ -121,4 +125,4 @@ class MavlinkServices:
         result = self.missions.set_current(t, msg.seq)
         if result.accepted:
             return [Outgoing(self.telemetry.mission_current(self.core.snapshot()))]
-        return self.ctx.refusal_text("Mission current refused", result.reason, sender)
+        return self.ctx.refusal_text(t, "Mission current refused", result.reason, sender)

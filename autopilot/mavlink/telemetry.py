@@ -30,7 +30,7 @@ from autopilot.health.faults import PRIMARY_ERROR_BITS
 from canbus.nodes import NodeId, PrimaryError, PrimaryStatus, RudderStatus
 from mavlink_dialect import modes, units
 
-from .context import SEVERITY_WARNING, Outgoing, ServiceContext, seaslug_mode
+from .context import Outgoing, ServiceContext, seaslug_mode
 from .identity import IdentityService
 
 UINT16_UNKNOWN = 65535
@@ -102,6 +102,8 @@ DATA_STREAMS: dict[str, tuple[str, ...]] = {
                                "CURRENT_MODE"),
     "MAV_DATA_STREAM_RAW_SENSORS": ("MAIN_POWER", "WSO100", "DST800", "RUDDER_RAW", "TOKIMEC"),
     "MAV_DATA_STREAM_RAW_CONTROLLER": ("BASIC_STATE2", "NODE_STATUS", "WAYPOINT_STATUS"),
+    # The RC node drives the actuators over CAN; there are no RC_CHANNELS to stream.
+    "MAV_DATA_STREAM_RC_CHANNELS": (),
 }
 
 
@@ -162,6 +164,7 @@ class TelemetryService:
         if stream_set not in STREAM_SETS:
             raise ValueError(f"unknown telemetry stream set {stream_set!r}; choose one of {sorted(STREAM_SETS)}")
         self.ctx = ctx
+        self.identity = identity
         self.builders: dict[str, Callable[[VehicleSnapshot], list[Any]]] = {
             "SYS_STATUS": self._sys_status, "GPS_RAW_INT": self._gps_raw_int,
             "GLOBAL_POSITION_INT": self._global_position_int, "ATTITUDE": self._attitude,
@@ -207,7 +210,8 @@ class TelemetryService:
         else:
             group = next((names for key, names in DATA_STREAMS.items() if getattr(m, key) == msg.req_stream_id), None)
             if group is None:
-                return self.ctx.statustext(f"Data stream {msg.req_stream_id} does not exist", SEVERITY_WARNING, peer)
+                return self.ctx.limited_text(t, ("data stream", msg.req_stream_id),
+                                             f"Data stream {msg.req_stream_id} does not exist", peer)
             names = list(group)
         for name in names:
             if msg.start_stop and msg.req_message_rate > 0:
@@ -251,7 +255,7 @@ class TelemetryService:
         for bit_name in CONTROL_BITS:
             control |= getattr(m, bit_name)
         present |= control | m.MAV_SYS_STATUS_AHRS | m.MAV_SYS_STATUS_PREARM_CHECK
-        if snap.mode in (Mode.AUTO, Mode.RETURN):
+        if snap.mode in (Mode.AUTO, Mode.RETURN, Mode.GUIDED):
             enabled |= control
         if snap.mode is not Mode.FAULT:
             health |= control | m.MAV_SYS_STATUS_PREARM_CHECK
@@ -352,8 +356,7 @@ class TelemetryService:
 
     def _extended_sys_state(self, snap: VehicleSnapshot) -> list[Any]:
         m = self.ctx.mavlink
-        underway = snap.actuators_enabled and _finite(snap.ground_speed_mps) > 0.3
-        state = m.MAV_LANDED_STATE_IN_AIR if underway else m.MAV_LANDED_STATE_ON_GROUND
+        state = m.MAV_LANDED_STATE_IN_AIR if self.identity.under_way else m.MAV_LANDED_STATE_ON_GROUND
         return [self.ctx.mav.extended_sys_state_encode(m.MAV_VTOL_STATE_UNDEFINED, state)]
 
     def _high_latency2(self, snap: VehicleSnapshot) -> list[Any]:
@@ -419,7 +422,7 @@ class TelemetryService:
         """Each source's command is the muxed one while that source is in force, NaN/0 otherwise."""
         rudder_mrad = _f32(snap.rudder_command_rad * 1000)
         throttle = round(max(-1.0, min(1.0, _finite(snap.throttle_command))) * 1023)
-        auto = snap.mode in (Mode.AUTO, Mode.RETURN) and not snap.rc_override
+        auto = snap.mode in (Mode.AUTO, Mode.RETURN, Mode.GUIDED) and not snap.rc_override
         primary = snap.mode is Mode.MANUAL and not snap.rc_override
         secondary = snap.rc_override
         north, east = snap.aim_point_ne
@@ -474,7 +477,7 @@ class TelemetryService:
     @staticmethod
     def _primary_words(snap: VehicleSnapshot) -> tuple[int, int]:
         """This autopilot's own status and error words, in the firmware primary's bit layout."""
-        status = int(PrimaryStatus.AUTOMODE) if snap.mode in (Mode.AUTO, Mode.RETURN) else 0
+        status = int(PrimaryStatus.AUTOMODE) if snap.mode in (Mode.AUTO, Mode.RETURN, Mode.GUIDED) else 0
         errors = 0
         for trigger in snap.active_faults:
             errors |= int(PRIMARY_ERROR_BITS.get(trigger, 0))

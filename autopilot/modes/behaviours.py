@@ -1,4 +1,4 @@
-"""The five SeaSlug modes. Each answers questions about itself (reporting asks the mode, never the
+"""The six SeaSlug modes. Each answers questions about itself (reporting asks the mode, never the
 number) and, every step, says what the actuators should do: a `Demand` of rudder (rad, + = port) and
 throttle (-1..1), where None means "do not command this actuator".
 
@@ -27,11 +27,12 @@ NEUTRAL = Demand(0.0, 0.0)
 
 class Vehicle(Protocol):
     def manual_demand(self, t: float) -> Demand: ...
-    def auto_readiness(self, t: float) -> str: ...
+    def auto_readiness(self, t: float, require_armed: bool = True) -> str: ...
     def begin_mission(self, t: float) -> str: ...
     def follow_mission(self, t: float) -> Demand: ...
     def begin_return(self, t: float) -> str: ...
     def follow_return(self, t: float) -> Demand: ...
+    def follow_guided(self, t: float) -> Demand: ...
     def measured_rudder(self) -> float: ...
 
 
@@ -99,6 +100,28 @@ class ReturnMode(ModeBehaviour):
         return vehicle.follow_return(t)
 
 
+class GuidedMode(ModeBehaviour):
+    """Go to the point the ground station names, then keep station there; with no point, hold.
+
+    An autonomous mode under the thesis' rules (§2.7): entered only with the core subsystems enabled
+    and active and a position fix, faulted like Auto. It may be entered disarmed (QGC's Start Mission
+    selects Guided before it arms); the go-to point itself needs the actuators enabled.
+    """
+
+    mode = Mode.GUIDED
+    requires_position = True
+    is_autopilot_mode = True
+
+    def enter(self, vehicle: Vehicle, t: float) -> CommandResult:
+        reason = vehicle.auto_readiness(t, require_armed=False)
+        if reason:
+            return CommandResult.refused(Refusal.TEMPORARILY_REJECTED, reason)
+        return CommandResult.ok()
+
+    def update(self, vehicle: Vehicle, t: float) -> Demand:
+        return vehicle.follow_guided(t)
+
+
 class FaultMode(ModeBehaviour):
     """Rudder ordered to centre until it is there (or a timeout), then released; propeller stopped."""
 
@@ -124,4 +147,4 @@ class FaultMode(ModeBehaviour):
 
 
 def make_modes() -> dict[Mode, ModeBehaviour]:
-    return {m.mode: m for m in (ManualMode(), HoldMode(), AutoMode(), ReturnMode(), FaultMode())}
+    return {m.mode: m for m in (ManualMode(), HoldMode(), AutoMode(), ReturnMode(), GuidedMode(), FaultMode())}

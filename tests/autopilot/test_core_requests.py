@@ -163,7 +163,7 @@ def test_speed_home_and_reposition_requests_validate():
     assert not core.reposition(0.0, math.nan, 0.0).accepted
     bench.run(3.0)
     assert core.reposition(bench.t, LAT + 300 * NORTH_DEG_PER_M, LON).accepted
-    assert core.snapshot().mode is Mode.AUTO
+    assert core.snapshot().mode is Mode.GUIDED
     assert not core.request_mode(bench.t, Mode.FAULT).accepted
 
 

@@ -29,7 +29,8 @@ def test_spelled_out_mavlink_constants_match_the_generated_dialect():
 
 
 @pytest.mark.parametrize("mode,rover", [(SeaSlugMode.MANUAL, 0), (SeaSlugMode.HOLD, 4),
-                                        (SeaSlugMode.AUTO, 10), (SeaSlugMode.RETURN, 11)])
+                                        (SeaSlugMode.AUTO, 10), (SeaSlugMode.RETURN, 11),
+                                        (SeaSlugMode.GUIDED, 15)])
 def test_rover_custom_mode_round_trip(mode, rover):
     assert modes.custom_mode(mode) == rover
     assert modes.mode_from_custom_mode(rover) is mode
@@ -43,7 +44,7 @@ def test_fault_reports_as_hold_but_cannot_be_commanded():
 
 
 def test_unknown_rover_modes_are_refused():
-    for rover in (1, 3, 5, 12, 15, 16, 9999):
+    for rover in (1, 3, 5, 12, 16, 9999):
         assert modes.mode_from_custom_mode(rover) is None
 
 

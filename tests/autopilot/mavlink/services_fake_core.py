@@ -133,7 +133,7 @@ class FakeCore:
     def emergency_stop(self, t):
         return self._record("emergency_stop", t)
 
-    def start_mission(self, t, first_seq=0):
+    def start_mission(self, t, first_seq=0, resume=False):
         return self._record("start_mission", t, first_seq)
 
     def set_current_waypoint(self, t, seq):

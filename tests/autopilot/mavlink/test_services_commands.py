@@ -53,7 +53,7 @@ def test_base_mode_only_requests_follow_the_thesis_semantics():
     assert core.called("request_mode")[0][1] is Mode.AUTO
 
 
-@pytest.mark.parametrize("params", [(CUSTOM, 15), (CUSTOM, 99), (0, 0), (math.nan, 0)])
+@pytest.mark.parametrize("params", [(CUSTOM, 5), (CUSTOM, 99), (0, 0), (math.nan, 0)])
 def test_unknown_mode_is_denied_with_reason(params):
     core, h = make()
     ack = long(h, mavlink.MAV_CMD_DO_SET_MODE, *params)
@@ -80,7 +80,8 @@ def test_core_refusals_map_to_mav_result_with_statustext(refusal, code):
     core.refusals["request_mode"] = CommandResult.refused(refusal, "GPS not ready")
     ack = long(h, mavlink.MAV_CMD_DO_SET_MODE, CUSTOM, 10)
     assert ack.result == code
-    assert h.gcs.texts() == ["Command refused: GPS not ready"]
+    # An unsupported request is answered by its ACK alone, as ArduPilot answers it
+    assert h.gcs.texts() == ([] if refusal is Refusal.UNSUPPORTED else ["Command refused: GPS not ready"])
     assert h.gcs.received("STATUSTEXT")[0].severity == 4
 
 
@@ -207,12 +208,21 @@ def test_available_modes_all_and_one():
     long(h, mavlink.MAV_CMD_REQUEST_MESSAGE, mavlink.MAVLINK_MSG_ID_AVAILABLE_MODES, 0)
     modes = h.gcs.received("AVAILABLE_MODES")
     assert [(m.mode_index, m.mode_name, m.custom_mode) for m in modes] == [
-        (1, "Manual", 0), (2, "Hold", 4), (3, "Auto", 10), (4, "RTL", 11)]  # Fault reports as Hold
-    assert all(m.number_modes == 4 for m in modes)
-    assert modes[2].standard_mode == mavlink.MAV_STANDARD_MODE_MISSION
+        (1, "Manual", 0), (2, "Hold", 4), (3, "Auto", 10), (4, "RTL", 11), (5, "Guided", 15)]  # Fault reports as Hold
+    assert all(m.number_modes == 5 for m in modes)
+    # QGC would rename a standard mode ("Mission"), and its ArduPilot plugin's buttons look for "Auto"
+    assert {m.standard_mode for m in modes} == {mavlink.MAV_STANDARD_MODE_NON_STANDARD}
     h.gcs.take()
     long(h, mavlink.MAV_CMD_REQUEST_MESSAGE, mavlink.MAVLINK_MSG_ID_AVAILABLE_MODES, 4)
     assert [m.mode_name for m in h.gcs.received("AVAILABLE_MODES")] == ["RTL"]
+
+
+def test_generic_identity_reports_standard_modes():
+    core, h = make("generic")
+    long(h, mavlink.MAV_CMD_REQUEST_MESSAGE, mavlink.MAVLINK_MSG_ID_AVAILABLE_MODES, 0)
+    standard = {m.mode_name: m.standard_mode for m in h.gcs.received("AVAILABLE_MODES")}
+    assert standard["Auto"] == mavlink.MAV_STANDARD_MODE_MISSION
+    assert standard["RTL"] == mavlink.MAV_STANDARD_MODE_SAFE_RECOVERY
 
 
 def test_unknown_command_is_unsupported_both_carriers():
@@ -243,7 +253,7 @@ def test_malformed_bytes_reach_the_services_as_bad_data_and_are_ignored():
 
 def test_set_mode_message_refusal():
     core, h = make()
-    h.send(h.gcs.mav.set_mode_encode(1, CUSTOM, 15))     # Rover Guided: no SeaSlug counterpart
+    h.send(h.gcs.mav.set_mode_encode(1, CUSTOM, 5))      # Rover Loiter: no SeaSlug counterpart
     ack = h.gcs.received("COMMAND_ACK")[0]
     assert (ack.command, ack.result) == (11, mavlink.MAV_RESULT_DENIED) and core.called("request_mode") == []
 

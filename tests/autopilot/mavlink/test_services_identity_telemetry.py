@@ -160,14 +160,41 @@ def test_no_position_before_a_fix():
     assert (raw.fix_type, raw.lat, raw.lon) == (0, 0, 0)
 
 
-def test_extended_sys_state_says_on_ground_at_the_dock():
+def qgc_flying(h):
+    """QGC's ArduPilot plugin: flying from the heartbeat (armed and ACTIVE), and from the landed state."""
+    beat = h.gcs.received("HEARTBEAT")[-1]
+    landed = h.gcs.received("EXTENDED_SYS_STATE")[-1].landed_state
+    from_heartbeat = bool(beat.base_mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED) and \
+        beat.system_status == mavlink.MAV_STATE_ACTIVE
+    return from_heartbeat, landed == mavlink.MAV_LANDED_STATE_IN_AIR
+
+
+@pytest.mark.parametrize("mode, armed, under_way", [
+    (Mode.HOLD, True, False), (Mode.HOLD, False, False), (Mode.MANUAL, False, False),
+    (Mode.AUTO, True, True), (Mode.GUIDED, True, True), (Mode.GUIDED, False, False), (Mode.RETURN, True, True),
+    (Mode.FAULT, False, False)])
+def test_heartbeat_and_landed_state_agree_on_under_way(mode, armed, under_way):
     core, h = make()
-    core.update(actuators_enabled=True, ground_speed_mps=0.0)
+    for speed in (0.0, 1.5, 0.1):
+        core.update(mode=mode, actuators_enabled=armed, ground_speed_mps=speed)
+        h.gcs.take()
+        h.run(1.5)
+        assert qgc_flying(h) == (under_way, under_way)
+
+
+def test_manual_is_under_way_while_it_moves_and_settles_before_it_is_not():
+    core, h = make()
+    core.update(mode=Mode.MANUAL, actuators_enabled=True, ground_speed_mps=0.0, throttle_command=0.0)
     h.run(1.5)
-    assert h.gcs.received("EXTENDED_SYS_STATE")[-1].landed_state == mavlink.MAV_LANDED_STATE_ON_GROUND
-    core.update(ground_speed_mps=1.5)
-    h.run(1.0)
-    assert h.gcs.received("EXTENDED_SYS_STATE")[-1].landed_state == mavlink.MAV_LANDED_STATE_IN_AIR
+    assert qgc_flying(h) == (False, False)       # at the dock: Disarm and Start Mission are offered
+    core.update(throttle_command=0.6)
+    h.run(1.5)
+    assert qgc_flying(h) == (True, True)
+    core.update(throttle_command=0.0, ground_speed_mps=0.2)   # coasting to a stop
+    h.run(4.0)
+    assert qgc_flying(h) == (True, True)
+    h.run(1.5)
+    assert qgc_flying(h) == (False, False)
 
 
 def test_set_message_interval_changes_and_disables_a_stream():

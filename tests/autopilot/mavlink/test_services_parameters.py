@@ -19,7 +19,10 @@ QGC_ROVER_SETUP_PARAMS = (
     ["RCMAP_ROLL", "RCMAP_PITCH", "RCMAP_YAW", "RCMAP_THROTTLE", "COMPASS_DEV_ID", "COMPASS_DEV_ID2",
      "COMPASS_DEV_ID3", "COMPASS_DEC", "BATT_MONITOR"]
     + [f"COMPASS_OFS{n}_{a}" for n in ("", "2", "3") for a in "XYZ"]
-    + [f"INS_ACCOFFS_{a}" for a in "XYZ"] + [f"FLTMODE{i}" for i in range(1, 7)]
+    + [f"INS_ACCOFFS_{a}" for a in "XYZ"]
+    # Flight Modes page (ArduRover names), Sensors page, Power page
+    + [f"MODE{i}" for i in range(1, 7)] + ["MODE_CH"] + [f"RC{n}_OPTION" for n in range(6, 17)]
+    + ["AHRS_ORIENTATION", "BATT_CAPACITY", "BATT_ARM_VOLT", "BATT2_MONITOR"]
 )
 
 
@@ -45,8 +48,10 @@ def test_full_download_with_loss_gets_every_parameter_as_real32():
         assert value == pytest.approx(spec.default, rel=1e-6)
         assert index == core_names.index(spec.name)
     # rover identity: the flight-mode slots name SeaSlug modes by their Rover numbers
-    assert [params[f"FLTMODE{i}"][0] for i in range(1, 7)] == [0, 4, 10, 11, 4, 0]
+    assert [params[f"MODE{i}"][0] for i in range(1, 7)] == [0, 4, 10, 11, 15, 0]
     assert params["FRAME_CLASS"][0] == 2 and params["BATT_MONITOR"][0] == 4
+    # one monitored bank, as BATTERY_STATUS reports one; its capacity in mAh so QGC shows a number
+    assert params["BATT_CAPACITY"][0] == 220_000 and params["BATT2_MONITOR"][0] == 0
 
 
 def test_real32_bytes_are_the_same_for_bytewise_and_c_cast_readers():

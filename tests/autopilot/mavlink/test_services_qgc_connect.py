@@ -17,7 +17,7 @@ QGC_445_REQUIRED = (
     ["RCMAP_ROLL", "RCMAP_PITCH", "RCMAP_YAW", "RCMAP_THROTTLE", "COMPASS_DEV_ID", "COMPASS_DEV_ID2",
      "COMPASS_DEV_ID3", "COMPASS_DEC", "BATT_MONITOR"]
     + [f"COMPASS_OFS{n}_{a}" for n in ("", "2", "3") for a in "XYZ"]
-    + [f"INS_ACCOFFS_{a}" for a in "XYZ"] + [f"FLTMODE{i}" for i in range(1, 7)]
+    + [f"INS_ACCOFFS_{a}" for a in "XYZ"] + [f"MODE{i}" for i in range(1, 7)] + ["MODE_CH"]
 )
 
 
