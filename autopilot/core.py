@@ -35,6 +35,7 @@ from autopilot.mission.store import (
 )
 from autopilot.modes.behaviours import NEUTRAL, Demand, make_modes
 from autopilot.params import ParameterStore
+from autopilot.sensing.battery import ACTUATOR_BANK
 from autopilot.sensing.decoding import SensorDecoder
 from autopilot.sensing.sensor_state import GNSS_MODE_2D, GNSS_MODE_3D, NEVER, SUBSYSTEMS, SensorState
 
@@ -745,7 +746,8 @@ class AutopilotCore:
             lat = lon = math.nan
         fix_type = 3 if s.gnss_mode == GNSS_MODE_3D else 2 if s.gnss_mode == GNSS_MODE_2D else 0
         rates = (s.rate_x, s.rate_y, s.rate_z)
-        batteries = (BatteryState("actuators", s.battery_v, s.battery_a, math.nan),) \
+        batteries = (BatteryState("actuators", s.battery_v, s.battery_a,
+                                  ACTUATOR_BANK.state_of_charge(s.battery_v, s.battery_a)),) \
             if s.battery_v == s.battery_v else ()
         return VehicleSnapshot(
             t=t, mode=self.mode.mode, actuators_enabled=self.armed and self.mode.actuators_live,

@@ -13,6 +13,7 @@ import math
 import signal
 import socket
 import sys
+from datetime import datetime, timezone
 
 from sim.config import EMULATED_NODES, PlantConfig
 from sim.control import TEXT_HELP, CommandError, parse_command_text
@@ -22,6 +23,14 @@ from sim.ocean import check_ocean_spec
 from sim.vessel import SPEED_CURVES
 
 DEFAULT_CONTROL_PORT = 29537
+
+
+def _utc_time(text: str) -> datetime:
+    """YYYY-MM-DDTHH:MM:SS, read as UTC."""
+    try:
+        return datetime.fromisoformat(text).replace(tzinfo=timezone.utc)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a UTC date and time like 2015-03-27T17:00:00") from None
 
 
 def _fault_spec(text: str) -> tuple[str, dict[str, float]]:
@@ -88,6 +97,9 @@ def add_plant_arguments(parser) -> None:
         metavar=("FORWARD", "RIGHT"), help="GPS antenna offset from the centre of rotation, m (default -2.709 -0.155)")
     add("--gps-startup", type=float, default=PlantConfig.gps_startup_s, metavar="S",
         help="GPS start-up: no fix for the first half, 2-D for the second half (default %(default)s s)")
+    add("--start-utc", type=_utc_time, default=None, metavar="YYYY-MM-DDTHH:MM:SS",
+        help="UTC date and time the GPS reports at the start (default: the computer's clock now; "
+             "lockstep runs use the thesis' 2015-03-27 17:00)")
     add("--water-depth", type=float, default=PlantConfig.water_depth_m, metavar="M", help="depth the DST800 reads (default %(default)s m)")
     add("--ocean", type=check_ocean_spec, default="flat", metavar="OCEAN",
         help="the water and air the DST800 and WSO100 sample: flat (default: 20 m and 14 C everywhere, as the "
@@ -111,7 +123,10 @@ def add_plant_arguments(parser) -> None:
 
 def plant_config_from_args(args: argparse.Namespace) -> PlantConfig:
     """A PlantConfig from the switches of `add_plant_arguments` (ValueError names a bad one)."""
+    start = args.start_utc if args.start_utc is not None else datetime.now(timezone.utc)
+    days, seconds = divmod(start.timestamp(), 86400.0)
     return PlantConfig(
+        start_days_since_1970=int(days), start_seconds_of_day=seconds,
         start_lat_deg=args.start_lat, start_lon_deg=args.start_lon, start_heading_rad=math.radians(args.start_heading),
         sea_state=args.sea_state, current_north_mps=args.current[0], current_east_mps=args.current[1],
         speed_curve=args.speed_curve, rudder_deadband=args.rudder_deadband, rudder_resolution=args.rudder_resolution,

@@ -6,6 +6,11 @@ import math
 
 from autopilot.estimation.local_frame import meridian_radius, prime_vertical_radius
 
+# The GPS200 computes a solution every 0.25 s (firmware_facts §2), so a new fix is at least that much
+# later than the last one however close together the two arrive: in real time a late CAN frame, or a
+# plant or shell catching up, can deliver consecutive fixes one 10 ms control tick apart.
+SOLUTION_INTERVAL_S = 0.25
+
 
 class FixVerdict(enum.Enum):
     ACCEPTED = "accepted"
@@ -28,8 +33,9 @@ class GpsFixFilter:
     """Decides which fixes the estimator may use.
 
     Until `startup_fixes` consecutive 3D fixes have arrived every fix is discarded. After that a fix is
-    discarded when its distance from the last accepted fix, divided by the time since it, exceeds
-    `slew_limit_mps` (the size of the jump, so jumps in any direction are caught).
+    discarded when its distance from the last accepted fix, divided by the time since it (at least one
+    receiver solution interval), exceeds `slew_limit_mps` (the size of the jump, so jumps in any
+    direction are caught).
     """
 
     def __init__(self, startup_fixes: int = 5, slew_limit_mps: float = 11.0) -> None:
@@ -57,9 +63,9 @@ class GpsFixFilter:
             self.consecutive = 0
             return FixVerdict.NO_3D_FIX
         if self.ready:
-            dt = t - self.last_t
+            dt = max(t - self.last_t, SOLUTION_INTERVAL_S)
             jump = jump_distance_m(self.last_lat, self.last_lon, lat_deg, lon_deg)
-            if dt <= 0.0 or jump > self.slew_limit_mps * dt:
+            if jump > self.slew_limit_mps * dt:
                 return FixVerdict.SLEW
         else:
             self.consecutive += 1

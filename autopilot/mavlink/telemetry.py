@@ -249,8 +249,13 @@ class TelemetryService:
             present |= bits
             if state is not None and state.enabled:
                 enabled |= bits
-                if state.active:
+                if state.active and key != "rc":
                     health |= bits
+        if _rc_receiver_healthy(snap):
+            health |= m.MAV_SYS_STATUS_SENSOR_RC_RECEIVER
+        # No geofence: not present, not enabled, never breached, so healthy (as ArduPilot reports it;
+        # MAVProxy announces "fence breach" when the bit is clear).
+        health |= m.MAV_SYS_STATUS_GEOFENCE
         control = 0
         for bit_name in CONTROL_BITS:
             control |= getattr(m, bit_name)
@@ -366,7 +371,7 @@ class TelemetryService:
         failures = 0
         for key, flag_names, required in HL_FAILURE_FLAGS:
             state = snap.health.get(key)
-            healthy = state is not None and state.enabled and state.active
+            healthy = _rc_receiver_healthy(snap) if key == "rc" else state is not None and state.enabled and state.active
             if not healthy and (required or (state is not None and state.enabled)):
                 for flag_name in flag_names:
                     failures |= getattr(m, flag_name)
@@ -500,6 +505,13 @@ class TelemetryService:
         return [self.ctx.mav.waypoint_status_encode(
             _f32(leg.from_lat_deg), _f32(leg.from_lon_deg), _f32(leg.from_north_m), _f32(leg.from_east_m),
             _f32(leg.to_lat_deg), _f32(leg.to_lon_deg), _f32(leg.to_north_m), _f32(leg.to_east_m))]
+
+
+def _rc_receiver_healthy(snap: VehicleSnapshot) -> bool:
+    """The receiver works while the RC node reports without errors. Its subsystem "active" means the
+    transmitter holds manual override, which is a mode, not a health."""
+    rc = snap.nodes.get(int(NodeId.RC))
+    return rc is not None and rc.fresh and rc.errors == 0
 
 
 def _node_fields(report: NodeReport | None) -> list[int]:

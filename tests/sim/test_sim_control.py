@@ -2,6 +2,7 @@
 import argparse
 import json
 import math
+import time
 
 import pytest
 
@@ -69,7 +70,7 @@ def test_switches_make_the_plant_config():
         "--current", "0.1", "-0.2", "--speed-curve", "measured", "--rudder-deadband", "--rudder-resolution",
         "--rudder", "calibrated", "--gps-latency", "1.0", "--gps-antenna", "-2", "0.3", "--gps-startup", "4",
         "--water-depth", "8", "--no-swell-attitude", "--no-tokimec-gps", "--solar", "--solar-w", "9.5", "--no-emulate", "rc",
-        "--no-emulate", "wso100"))
+        "--no-emulate", "wso100", "--start-utc", "2015-03-27T17:00:00"))
     assert cfg == PlantConfig(
         start_lat_deg=36.95, start_lon_deg=-122.01, start_heading_rad=math.radians(90), sea_state="beaufort2",
         current_north_mps=0.1, current_east_mps=-0.2, speed_curve="measured", rudder_deadband=True,
@@ -77,7 +78,15 @@ def test_switches_make_the_plant_config():
         gps_antenna_right_m=0.3, gps_startup_s=4.0, water_depth_m=8.0, roll_pitch_from_swell=False,
         tokimec_gps_frames=False, solar=True,
         solar_w=9.5, emulate=frozenset(EMULATED_NODES) - {"rc", "wso100"})
-    assert plant_config_from_args(_args()) == PlantConfig()
+    assert plant_config_from_args(_args("--start-utc", "2015-03-27T17:00:00")) == PlantConfig()
+
+
+def test_a_real_time_plant_reports_the_computer_s_utc_date_by_default():
+    before = time.time()
+    cfg = plant_config_from_args(_args())
+    assert before - 1 <= cfg.start_days_since_1970 * 86400 + cfg.start_seconds_of_day <= time.time() + 1
+    with pytest.raises(SystemExit):
+        _args("--start-utc", "yesterday")
 
 
 def test_bad_switches_are_refused():

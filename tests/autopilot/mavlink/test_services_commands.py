@@ -82,7 +82,7 @@ def test_core_refusals_map_to_mav_result_with_statustext(refusal, code):
     assert ack.result == code
     # An unsupported request is answered by its ACK alone, as ArduPilot answers it
     assert h.gcs.texts() == ([] if refusal is Refusal.UNSUPPORTED else ["Command refused: GPS not ready"])
-    assert h.gcs.received("STATUSTEXT")[0].severity == 4
+    assert all(msg.severity == 4 for msg in h.gcs.received("STATUSTEXT"))
 
 
 def test_standard_modes():

@@ -63,3 +63,29 @@ def test_main_power_solar_and_wso100_air_from_the_bus(received):
     assert wso.temperature == pytest.approx(plant.config.air_temperature_c, abs=0.01)
     assert wso.pressure == pytest.approx(plant.config.air_pressure_pa / 1000)
     assert wso.humidity == pytest.approx(plant.config.humidity_ratio * 100, abs=0.01)
+
+
+def test_sys_status_health_bits_as_ardupilot_sets_them(received):
+    plant, snap, inbox = received
+    m = mavlink_dialect.mavlink()
+    status = inbox["SYS_STATUS"][-1]
+    # nothing is in error at the dock: QGC's "unhealthy" is enabled and not healthy
+    assert status.onboard_control_sensors_enabled & ~status.onboard_control_sensors_health == 0
+    rc = m.MAV_SYS_STATUS_SENSOR_RC_RECEIVER      # the RC node reports, no transmitter override needed
+    assert status.onboard_control_sensors_enabled & rc and status.onboard_control_sensors_health & rc
+    fence = m.MAV_SYS_STATUS_GEOFENCE             # no fence: not present, never breached
+    assert not status.onboard_control_sensors_present & fence and status.onboard_control_sensors_health & fence
+    assert status.battery_remaining == round(plant.power.actuator_soc * 100)
+
+
+def test_battery_remaining_follows_the_bank_state_of_charge():
+    from sim.power import PowerConfig, PowerModel
+
+    plant = Plant(PlantConfig(rudder_calibrated=True, gps_startup_s=2.0), seed=5)
+    plant.power_model = PowerModel(PowerConfig(initial_actuator_soc=0.4))
+    lockstep = Lockstep(plant, AutopilotCore())
+    services = MavlinkServices(lockstep.core, telemetry="radio")
+    lockstep.run_until(3.0)
+    (status,) = services.telemetry.build("SYS_STATUS", lockstep.core.snapshot())
+    (battery,) = services.telemetry.build("BATTERY_STATUS", lockstep.core.snapshot())
+    assert abs(status.battery_remaining - 40) <= 2 and battery.battery_remaining == status.battery_remaining
