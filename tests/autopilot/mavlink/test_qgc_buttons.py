@@ -47,6 +47,11 @@ def mission_run():
     s.run(2.0)
     record["at_goto"] = (math.hypot(s.plant.truth.north_m - 60.0, s.plant.truth.east_m - 40.0),
                          s.core.snapshot().mode)
+    # Guided is flying: QGC offers Continue Mission, which sets Auto
+    record["flying_in_guided"] = s.vehicle.flying
+    record["continue_from_guided"] = s.start_mission()
+    s.run(1.0)
+    record["continued_from_guided"] = (s.core.snapshot().mode, s.core.snapshot().mission_current)
     record["rtl"] = s.set_flight_mode_and_validate("RTL")
     s.run_until(lambda: s.core.snapshot().mode is Mode.HOLD, 150.0)
     record["home_distance"] = math.hypot(s.plant.truth.north_m, s.plant.truth.east_m)
@@ -88,6 +93,12 @@ def test_go_to_location_takes_the_boat_there_in_guided(mission_run):
     assert mission_run["goto_mode"] == "Guided"
     distance, mode = mission_run["at_goto"]
     assert distance < 12.0 and mode is Mode.GUIDED
+
+
+def test_continue_mission_from_guided_resumes_the_mission(mission_run):
+    assert mission_run["flying_in_guided"]
+    assert mission_run["continue_from_guided"] == ""
+    assert mission_run["continued_from_guided"] == (Mode.AUTO, mission_run["continued"][1])
 
 
 def test_return_brings_the_boat_home_then_disarm_works(mission_run):
