@@ -78,7 +78,7 @@ def test_switches_make_the_plant_config():
         gps_antenna_right_m=0.3, gps_startup_s=4.0, water_depth_m=8.0, roll_pitch_from_swell=False,
         tokimec_gps_frames=False, solar=True,
         solar_w=9.5, emulate=frozenset(EMULATED_NODES) - {"rc", "wso100"})
-    assert plant_config_from_args(_args("--start-utc", "2015-03-27T17:00:00")) == PlantConfig()
+    assert plant_config_from_args(_args("--start-utc", "2015-03-27T17:00:00")) == PlantConfig(rudder_calibrated=True)
 
 
 def test_a_real_time_plant_reports_the_computer_s_utc_date_by_default():
