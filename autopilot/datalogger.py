@@ -39,6 +39,7 @@ import mavlink_dialect
 from autopilot.api import VehicleSnapshot
 from autopilot.health.faults import PRIMARY_ERROR_BITS
 from canbus.nodes import PrimaryError
+from mavlink_dialect.modes import SeaSlugMode
 
 log = logging.getLogger("seaslug.datalogger")
 
@@ -50,7 +51,6 @@ CAN_EXTENDED_FLAG = 0x8000_0000  # MAVLink CAN_FRAME.id convention for 29-bit id
 PARAM_TYPE_REAL32 = 9            # MAV_PARAM_TYPE_REAL32: every SeaSlug parameter travels as float
 DIRECTIONS = ("in", "out")
 
-_MODE_VALUES = {"manual": 0, "hold": 1, "auto": 2, "return": 3, "fault": 4}  # SEASLUG_MODE
 
 # CONTROLLER_DATA.fault_flags: the thesis' primary nodeErrors bits where a trigger has one, SeaSlug
 # health-check bits from bit 16 for the rest (seaslug.xml), OTHER_FAULT_BIT for a trigger not listed.
@@ -128,7 +128,7 @@ def controller_data_from_snapshot(mav, snapshot: VehicleSnapshot,
         rudder_angle=_finite(snapshot.rudder_angle_rad),
         throttle=_finite(snapshot.drive_throttle),
         prop_speed=_finite(snapshot.prop_rpm),
-        mode=_MODE_VALUES[snapshot.mode.value],
+        mode=int(SeaSlugMode[snapshot.mode.name]),
         fault_flags=fault_flags(snapshot),
     )
 

@@ -13,6 +13,8 @@ import can
 import pytest
 
 import mavlink_dialect
+from autopilot.api import Mode
+from autopilot.core import AutopilotCore
 from autopilot.datalogger import LOGGER_COMPONENT_ID, Datalogger
 
 EPOCH = 1_700_000_000.0
@@ -239,3 +241,14 @@ def test_a_full_file_is_closed_and_the_next_one_restates_the_parameters(tmp_path
         assert path.stat().st_size < 20_000 + 200 * 1024  # closed at the first flush past the limit
         ticks += [m.commanded_rudder_angle for m in messages if m.get_type() == "CONTROLLER_DATA"]
     assert ticks == pytest.approx([k * 1e-4 for k in range(1000)])  # nothing lost or repeated
+
+
+@pytest.mark.parametrize("mode", list(Mode))
+def test_controller_data_records_every_mode_by_its_seaslug_number(mode):
+    from autopilot.datalogger import controller_data_from_snapshot
+    from mavlink_dialect.modes import SeaSlugMode
+
+    core = AutopilotCore()
+    core.mode = core.modes[mode]
+    mav = mavlink_dialect.mavlink().MAVLink(None, srcSystem=1, srcComponent=1)
+    assert controller_data_from_snapshot(mav, core.snapshot()).mode == int(SeaSlugMode[mode.name])
