@@ -9,6 +9,7 @@ from pathlib import Path
 
 from evaluation.arguments import param_assignment, positive_seconds
 from evaluation.runner import EvaluationError, EvaluationSpec, evaluate
+from seaslug.outputs import OutputError, check_output_file, check_output_folder
 from sim.ocean import check_ocean_spec
 from survey.model import MissionError
 from survey.thesis_missions import THESIS_MISSION_NAMES
@@ -30,9 +31,14 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="set an autopilot parameter before the run (repeatable; default: none)")
     parser.add_argument("--horizon", type=positive_seconds, default=None, metavar="S",
                         help="stop after this much mission time (default: when the mission completes)")
-    parser.add_argument("--json", type=Path, default=None, metavar="OUT", help="write the figures as JSON (default: print them only)")
-    parser.add_argument("--plots", type=Path, default=None, metavar="DIR", help="write Figs 5.1-5.3 as PNG (default: no plots)")
-    parser.add_argument("--log", type=Path, default=None, metavar="DIR", help="write the run's tlog there (default: no log)")
+    parser.add_argument("--json", type=Path, default=None, metavar="OUT",
+                        help="write the figures as JSON to this file, in a folder that exists (default: print them only)")
+    parser.add_argument("--plots", type=Path, default=None, metavar="DIR",
+                        help="write Figs 5.1-5.3 as PNG into this folder, made if missing in a folder that exists "
+                             "(default: no plots)")
+    parser.add_argument("--log", type=Path, default=None, metavar="DIR",
+                        help="write the run's tlog into this folder, made if missing in a folder that exists "
+                             "(default: no log)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
@@ -58,9 +64,23 @@ def format_summary(summary: dict) -> str:
     ])
 
 
+def check_outputs(args: argparse.Namespace) -> None:
+    """Refuse, before the run, output paths it could not write."""
+    if args.json is not None:
+        check_output_file(args.json)
+    for folder in (args.plots, args.log):
+        if folder is not None:
+            check_output_folder(folder)
+
+
 def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
+    try:
+        check_outputs(args)
+    except OutputError as exc:
+        print(f"seaslug evaluate: {exc}", file=sys.stderr)
+        return 2
     spec = spec_from_args(args)
     bar = None if args.no_progress else tqdm(unit="sim s", desc=f"evaluate {args.mission}", file=sys.stderr)
 
@@ -79,7 +99,6 @@ def run(args: argparse.Namespace) -> int:
     summary = record.summary()
     print(format_summary(summary))
     if args.json is not None:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
         strict = {k: None if isinstance(v, float) and not math.isfinite(v) else v for k, v in summary.items()}
         args.json.write_text(json.dumps(strict, indent=2) + "\n")  # NaN (e.g. never acquired) as null
     if args.plots is not None:

@@ -7,14 +7,18 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
 from pathlib import Path
 
-from evaluation.arguments import positive_seconds
+from evaluation.arguments import positive_count, positive_seconds
 from evaluation.sweep import SweepError, check_conditions, grid_conditions, parse_axis, parse_range, run_sweep, sampled_conditions
+from seaslug.outputs import OutputError, check_output_file
 from sim.ocean import check_ocean_spec
 
-MAX_LOCAL_WORKERS = 2  # this project's machines have two cores
+MACHINE_CORES = os.cpu_count() or 1
+TABLE_FORMATS = (".csv", ".parquet")
+PLOT_FORMATS = (".png",)
 MAX_SERIES = 8         # more values of the second axis than this are drawn as one series
 
 
@@ -36,9 +40,11 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="mission time limit of each run (default: until the mission completes)")
     parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
                         help="an existing Dask scheduler (tcp://...); default: a local cluster")
-    parser.add_argument("--workers", type=int, default=MAX_LOCAL_WORKERS,
-                        help=f"local cluster worker processes (at most {MAX_LOCAL_WORKERS}; default %(default)s)")
-    parser.add_argument("--out", type=Path, default=Path("sweep.csv"), help="table: .csv or .parquet (default %(default)s)")
+    parser.add_argument("--workers", type=positive_count, default=MACHINE_CORES,
+                        help=f"local cluster worker processes, one run each at a time (default {MACHINE_CORES}: "
+                             "this machine's cores)")
+    parser.add_argument("--out", type=Path, default=Path("sweep.csv"),
+                        help="table: .csv or .parquet, in a folder that exists (default sweep.csv)")
     parser.add_argument("--plot", type=Path, default=None, metavar="PNG",
                         help="summary plot (default: the table's name with .png)")
 
@@ -61,8 +67,7 @@ def write_table(rows: list[dict], path: Path) -> None:
     import pandas as pd
 
     table = pd.DataFrame(rows)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    if path.suffix == ".parquet":
+    if path.suffix.lower() == ".parquet":
         table.to_parquet(path, index=False)
     else:
         table.to_csv(path, index=False)
@@ -117,8 +122,12 @@ def run(args: argparse.Namespace) -> int:
     except SweepError as exc:
         print(f"seaslug sweep: {exc}", file=sys.stderr)
         return 2
-    if args.scheduler is None and not 1 <= args.workers <= MAX_LOCAL_WORKERS:
-        print(f"seaslug sweep: --workers must be 1..{MAX_LOCAL_WORKERS}", file=sys.stderr)
+    plot_path = args.plot if args.plot is not None else args.out.with_suffix(".png")
+    try:
+        check_output_file(args.out, TABLE_FORMATS)
+        check_output_file(plot_path, PLOT_FORMATS)
+    except OutputError as exc:
+        print(f"seaslug sweep: {exc}", file=sys.stderr)
         return 2
     cluster = None
     if args.scheduler is None:
@@ -138,6 +147,5 @@ def run(args: argparse.Namespace) -> int:
     for row in failed:
         print(f"run failed: {row['error']}", file=sys.stderr)
     axes = list(conditions[0].keys())
-    plot_path = args.plot if args.plot is not None else args.out.with_suffix(".png")
     print(f"wrote {plot_sweep(rows, axes, plot_path)}")
     return 1 if failed else 0

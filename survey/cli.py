@@ -10,12 +10,15 @@ import argparse
 import asyncio
 import math
 import sys
+from dataclasses import replace
 from pathlib import Path
 
+from seaslug.outputs import check_output_file
 from sim.power import PowerConfig
 from survey import (
     DEFAULT_SWITCH_RADIUS_M,
     DEFAULT_URL,
+    SUPPORTED_EXTENSIONS,
     THESIS_MISSION_NAMES,
     Mission,
     MissionError,
@@ -130,6 +133,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
         kind.add_argument("-o", "--output", type=Path, required=True, help="mission file to write (.plan, .waypoints, .csv)")
         if kind is not thesis:
             kind.add_argument("--anchor", type=_lat_lon, help="LAT,LON to pin a relative pattern to (default: stay relative)")
+            kind.add_argument("--home", type=_lat_lon,
+                              help="LAT,LON of the boat's home, written as the file's home (default: the anchor, "
+                                   "else the first waypoint, else for a relative pattern the SITL boat's start)")
 
 
 def _generate(args: argparse.Namespace) -> Mission:
@@ -152,7 +158,7 @@ def _generate(args: argparse.Namespace) -> Mission:
         if not mission.is_relative:
             raise MissionError("--anchor only applies to relative patterns; this polygon is already global")
         mission = mission.anchored(*args.anchor)
-    return mission
+    return replace(mission, home=args.home) if args.home else mission
 
 
 def _print_preview(args: argparse.Namespace, mission: Mission) -> None:
@@ -219,8 +225,19 @@ async def _watch(args: argparse.Namespace, boat) -> int:
     return WATCH_EXIT[final.outcome]
 
 
+def _check_outputs(args: argparse.Namespace) -> None:
+    """Refuse, before any work or connection, a file the command could not write."""
+    if args.action == "preview" and args.png:
+        check_output_file(args.png, (".png",))
+    elif args.action == "pattern":
+        check_output_file(args.output, SUPPORTED_EXTENSIONS)
+    elif args.action == "download" and args.file:
+        check_output_file(args.file, SUPPORTED_EXTENSIONS)
+
+
 def run(args: argparse.Namespace) -> int:
     try:
+        _check_outputs(args)
         if args.action == "preview":
             _print_preview(args, load_mission(args.file))
             return 0

@@ -5,8 +5,15 @@ Planner) and a plain CSV of `lat,lon` (or `north_m,east_m` for relative missions
 problem is a `MissionError` naming the file and the item or line; nothing is half read.
 
 Numbers are written with Python's shortest round-trip repr, so writing and re-reading a mission
-gives the identical mission. WPL rows are taken as mission items verbatim, row 0 included (as
-MAVProxy's `wp load` does for non-ArduPilot vehicles).
+gives the identical mission.
+
+Home follows ArduPilot, whose mission item 0 is home: row 0 of a WPL file is the home position, not a
+waypoint (Mission Planner and MAVProxy write it there, and QGroundControl reads a WPL 110 file's row 0
+as the planned home), and `wpl_text` writes home in row 0 so those tools keep every waypoint. A
+`.plan` carries it as `plannedHomePosition`. Where a mission knows no home (`Mission.home`), the
+planned home is its first waypoint, or for a relative mission (offsets from wherever the boat starts)
+the SITL boat's default start: the spot `seaslug sitl` and `seaslug evaluate` put a relative
+mission's origin, so QGC shows the mission where that boat is rather than off 0,0.
 """
 from __future__ import annotations
 
@@ -14,11 +21,14 @@ import csv
 import io
 import json
 import math
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from sim.config import DEFAULT_START_LAT, DEFAULT_START_LON
 from survey.model import (
     CMD_NAV_WAYPOINT,
+    FRAME_GLOBAL,
     FRAME_GLOBAL_RELATIVE_ALT,
     FRAME_LOCAL_OFFSET_NED,
     Mission,
@@ -31,6 +41,15 @@ QGC_VEHICLE_TYPE_SURFACE_BOAT = 11  # MAV_TYPE_SURFACE_BOAT
 QGC_FIRMWARE_GENERIC = 0  # MAV_AUTOPILOT_GENERIC
 CSV_GLOBAL_HEADER = ("lat", "lon")
 CSV_RELATIVE_HEADER = ("north_m", "east_m")
+
+
+def planned_home(mission: Mission) -> tuple[float, float]:
+    """Where the boat starts the mission: its recorded home, else its first global waypoint, else
+    (relative or empty missions) the SITL boat's default start position."""
+    if mission.home is not None:
+        return mission.home
+    first = next((p for p in mission.positions if not p.is_relative), None)
+    return (first.x, first.y) if first is not None else (DEFAULT_START_LAT, DEFAULT_START_LON)
 
 
 def _num(value: float) -> str:
@@ -55,8 +74,7 @@ def plan_text(mission: Mission) -> str:
                 "type": "SimpleItem",
             }
         )
-    positions = mission.positions
-    home = [positions[0].x, positions[0].y, 0.0] if positions and not positions[0].is_relative else [0.0, 0.0, 0.0]
+    home = [*planned_home(mission), 0.0]
     plan = {
         "fileType": "Plan",
         "geoFence": {"circles": [], "polygons": [], "version": 2},
@@ -122,7 +140,22 @@ def parse_plan(text: str, source: str = "plan") -> Mission:
             )
         except MissionError as exc:
             raise MissionError(f"{where}: {exc}") from None
-    return Mission(items, str(plan.get("seaslugMissionName", "")))
+    return Mission(items, str(plan.get("seaslugMissionName", "")), _plan_home(plan["mission"].get("plannedHomePosition"), source))
+
+
+def _plan_home(value: Any, source: str) -> tuple[float, float] | None:
+    """QGC's plannedHomePosition [lat, lon, alt]; a missing one (or QGC's 0,0 placeholder) is no home."""
+    if value is None:
+        return None
+    if not isinstance(value, list) or len(value) != 3:
+        raise MissionError(f"{source}: plannedHomePosition {value!r} is not [latitude, longitude, altitude]")
+    lat, lon = (_param(v, f"{source} plannedHomePosition") for v in value[:2])
+    if math.isnan(lat) or math.isnan(lon) or (lat == 0.0 and lon == 0.0):
+        return None
+    try:
+        return Mission([], home=(lat, lon)).home
+    except MissionError as exc:
+        raise MissionError(f"{source}: plannedHomePosition: {exc}") from None
 
 
 def _int(value: Any, where: str, what: str) -> int:
@@ -135,10 +168,14 @@ def _int(value: Any, where: str, what: str) -> int:
 
 
 def wpl_text(mission: Mission) -> str:
-    """QGC WPL 110: INDEX CURRENT FRAME COMMAND P1 P2 P3 P4 X Y Z AUTOCONTINUE, tab separated."""
-    lines = [WPL_HEADER]
-    for seq, item in enumerate(mission.items):
-        fields = [str(seq), "1" if seq == 0 else "0", str(item.frame), str(item.command)]
+    """QGC WPL 110: INDEX CURRENT FRAME COMMAND P1 P2 P3 P4 X Y Z AUTOCONTINUE, tab separated; row 0
+    is home (as Mission Planner writes it), the mission's items follow from row 1."""
+    lat, lon = planned_home(mission)
+    # Mission Planner's home row: current, absolute-altitude frame, a waypoint at home
+    home = ["0", "1", str(FRAME_GLOBAL), str(CMD_NAV_WAYPOINT), "0.0", "0.0", "0.0", "0.0", _num(lat), _num(lon), "0.0", "1"]
+    lines = [WPL_HEADER, "\t".join(home)]
+    for seq, item in enumerate(mission.items, start=1):
+        fields = [str(seq), "0", str(item.frame), str(item.command)]
         fields += [_num(v) for v in (item.param1, item.param2, item.param3, item.param4, item.x, item.y, item.z)]
         fields.append("1" if item.autocontinue else "0")
         lines.append("\t".join(fields))
@@ -153,6 +190,7 @@ def parse_wpl(text: str, source: str = "waypoints") -> Mission:
     if version != "110":
         raise MissionError(f"{source} is QGC WPL version {version}; only version 110 is supported")
     items = []
+    seen_home, home = False, None
     for number, line in enumerate(lines[1:], start=2):
         if not line.strip():
             continue
@@ -166,13 +204,18 @@ def parse_wpl(text: str, source: str = "waypoints") -> Mission:
             autocontinue = int(fields[11])
         except ValueError:
             raise MissionError(f"{where} has a field that is not a number") from None
-        if index != len(items):
-            raise MissionError(f"{where} has index {index}, expected {len(items)}")
+        expected = len(items) + seen_home
+        if index != expected:
+            raise MissionError(f"{where} has index {index}, expected {expected}")
         try:
-            items.append(Waypoint(x, y, z, frame, command, p1, p2, p3, p4, bool(autocontinue)))
+            if not seen_home:  # row 0: home, never a waypoint (0,0: a tool that knew no home)
+                seen_home = True
+                home = None if x == 0.0 and y == 0.0 else Mission([], home=(x, y)).home
+            else:
+                items.append(Waypoint(x, y, z, frame, command, p1, p2, p3, p4, bool(autocontinue)))
         except MissionError as exc:
             raise MissionError(f"{where}: {exc}") from None
-    return Mission(items)
+    return Mission(items, home=home)
 
 
 # --- CSV -------------------------------------------------------------------------------------------
@@ -253,7 +296,7 @@ def load_mission(path: str | Path) -> Mission:
     except UnicodeDecodeError:
         raise MissionError(f"{path} is not a text file") from None
     mission = _READERS[suffix](text, str(path))
-    return mission if mission.name else Mission(mission.items, path.stem)
+    return mission if mission.name else replace(mission, name=path.stem)
 
 
 def save_mission(mission: Mission, path: str | Path) -> None:

@@ -121,14 +121,23 @@ class Waypoint:
 
 @dataclass(frozen=True)
 class Mission:
-    """An ordered list of mission items; `name` is a label and not part of equality."""
+    """An ordered list of mission items. `name` and `home` are labels, not part of equality: `home`
+    (lat, lon) is where the boat starts from when known (a file's home row, the boat's home on
+    download, the anchor of an anchored relative mission); ArduPilot keeps it as MAVLink item 0."""
 
     items: tuple[Waypoint, ...]
     name: str = ""
+    home: tuple[float, float] | None = None
 
-    def __init__(self, items: Iterable[Waypoint], name: str = "") -> None:
+    def __init__(self, items: Iterable[Waypoint], name: str = "", home: tuple[float, float] | None = None) -> None:
+        if home is not None:
+            lat, lon = (float(v) for v in home)
+            if not (math.isfinite(lat) and math.isfinite(lon) and abs(lat) <= 90.0 and abs(lon) <= 180.0):
+                raise MissionError(f"home ({lat!r}, {lon!r}) is not a position (latitude within 90, longitude within 180)")
+            home = (lat, lon)
         object.__setattr__(self, "items", tuple(items))
         object.__setattr__(self, "name", name)
+        object.__setattr__(self, "home", home)
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Mission) and self.items == other.items
@@ -166,7 +175,7 @@ class Mission:
                 wlat, wlon = geodesy.offset_position(lat, lon, item.x, item.y)
                 item = replace(item, x=wlat, y=wlon, frame=FRAME_GLOBAL_RELATIVE_ALT)
             items.append(item)
-        return Mission(items, self.name)
+        return Mission(items, self.name, (lat, lon))
 
     def relative_to(self, lat: float, lon: float) -> "Mission":
         """A global mission expressed as offsets from (lat, lon): runnable from wherever the boat starts."""
@@ -176,7 +185,7 @@ class Mission:
                 north, east = geodesy.local_ne(lat, lon, item.x, item.y)
                 item = replace(item, x=north, y=east, frame=FRAME_LOCAL_OFFSET_NED)
             items.append(item)
-        return Mission(items, self.name)
+        return Mission(items, self.name, self.home)
 
 
 def mission_from_offsets(offsets_ne: Sequence[tuple[float, float]], name: str = "") -> Mission:

@@ -25,7 +25,7 @@ the first waypoint heading along the first leg.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from survey import geodesy
 from survey.model import Mission, MissionError, mission_from_offsets
@@ -117,10 +117,11 @@ def thesis_pattern(name: str) -> Mission:
 
 
 def thesis_mission(name: str) -> Mission:
-    """The mission as global waypoints at its reconstructed site."""
+    """The mission as global waypoints at its reconstructed site; its home is the thesis' start."""
     _check(name)
     lat, lon = _SITES[name]
-    return thesis_pattern(name).anchored(lat, lon)
+    start = thesis_start_pose(name)
+    return replace(thesis_pattern(name).anchored(lat, lon), home=(start.lat, start.lon))
 
 
 def thesis_start_pose(name: str) -> StartPose:

@@ -8,9 +8,9 @@
 Missions go through the mission_raw plugin, so frames and commands reach the boat exactly as the
 `Mission` holds them (LOCAL_OFFSET_NED for relative missions). An ArduPilot-style autopilot (the
 SeaSlug "rover" profile) keeps home in MAVLink item 0: uploads then lead with a placeholder home
-item, which the autopilot drops, and downloads leave it out. Messages the plugins do not expose
-(MISSION_START's COMMAND_ACK, NAV_CONTROLLER_OUTPUT, HEARTBEAT fields) go through MAVSDK's
-mavlink_direct plugin. Every failure is a `VehicleError` with one sentence.
+item, which the autopilot drops, and downloads take it as the mission's home (`Mission.home`).
+Messages the plugins do not expose (MISSION_START's COMMAND_ACK, NAV_CONTROLLER_OUTPUT, HEARTBEAT
+fields) go through MAVSDK's mavlink_direct plugin. Every failure is a `VehicleError` with one sentence.
 """
 from __future__ import annotations
 
@@ -27,7 +27,7 @@ from mavsdk.asyncio.plugins.mission_raw import MissionItem, MissionRawAsync, Mis
 from mavsdk.asyncio.plugins.telemetry import TelemetryAsync
 from mavsdk.logging import log_subscribe
 
-from survey.model import Mission, MissionError, Waypoint, check_capacity, item_int_scale
+from survey.model import GLOBAL_FRAMES, Mission, MissionError, Waypoint, check_capacity, item_int_scale
 
 DEFAULT_URL = "udpin://0.0.0.0:14540"
 DEFAULT_CONNECT_TIMEOUT_S = 15.0
@@ -75,8 +75,13 @@ def to_mission_items(mission: Mission, home_first: bool = False) -> list[Mission
 
 
 def from_mission_items(items: list[MissionItem], home_first: bool = False) -> Mission:
-    if home_first:
-        items = items[1:]
+    """The mission the boat holds; with `home_first` item 0 is the boat's home, kept as `Mission.home`."""
+    home = None
+    if home_first and items:
+        first, items = items[0], items[1:]
+        if first.frame in GLOBAL_FRAMES and (first.x, first.y) != (0, 0):  # 0,0: the boat has no home yet
+            scale = item_int_scale(first.frame)
+            home = (first.x / scale, first.y / scale)
     waypoints = []
     for item in items:
         scale = item_int_scale(item.frame)
@@ -89,7 +94,10 @@ def from_mission_items(items: list[MissionItem], home_first: bool = False) -> Mi
             )
         except MissionError as exc:
             raise VehicleError(f"the boat sent mission item {item.seq} that cannot be used: {exc}") from None
-    return Mission(waypoints)
+    try:
+        return Mission(waypoints, home=home)
+    except MissionError as exc:
+        raise VehicleError(f"the boat sent a home item that cannot be used: {exc}") from None
 
 
 def _mission_raw_error(action: str, exc: MissionRawError) -> VehicleError:

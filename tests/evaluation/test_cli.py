@@ -45,6 +45,52 @@ def test_a_waypoint_file_with_current_seed_and_parameter(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("argv, message", [
+    (["--json", "nowhere/out.json"], "seaslug evaluate: cannot write nowhere/out.json: the folder nowhere does not exist"),
+    (["--plots", "nowhere/plots"], "seaslug evaluate: cannot write into nowhere/plots: the folder nowhere does not exist"),
+    (["--log", "nowhere/logs"], "seaslug evaluate: cannot write into nowhere/logs: the folder nowhere does not exist"),
+    (["--plots", "out.json"], "seaslug evaluate: cannot write into out.json: it is a file, not a folder"),
+])
+def test_outputs_in_a_missing_folder_are_refused_before_the_run(tmp_path, monkeypatch, capsys, argv, message):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "out.json").write_text("{}")
+    assert main(["evaluate", "--no-progress", *argv]) == 2
+    assert capsys.readouterr().err.strip() == message
+    assert not (tmp_path / "nowhere").exists()
+
+
+def test_a_plots_folder_is_made_when_its_parent_exists(tmp_path, capsys):
+    assert main(["evaluate", "--mission", "bowtie", "--horizon", "5", "--no-progress", "--plots", str(tmp_path / "new")]) == 0
+    assert len(list((tmp_path / "new").glob("bowtie_*.png"))) == 3
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--out", "sweep.xlsx"], "seaslug sweep: cannot write .xlsx files (sweep.xlsx); use one of .csv, .parquet"),
+    (["--out", "nowhere/sweep.csv"], "seaslug sweep: cannot write nowhere/sweep.csv: the folder nowhere does not exist"),
+    (["--plot", "nowhere/sweep.png"], "seaslug sweep: cannot write nowhere/sweep.png: the folder nowhere does not exist"),
+    (["--plot", "sweep.svg"], "seaslug sweep: cannot write .svg files (sweep.svg); use one of .png"),
+])
+def test_sweep_refuses_outputs_it_cannot_write_before_any_run(tmp_path, monkeypatch, capsys, argv, message):
+    monkeypatch.chdir(tmp_path)
+    assert main(["sweep", "--grid", "seed=1,2", "--horizon", "5", *argv]) == 2
+    assert capsys.readouterr().err.strip() == message
+    assert list(tmp_path.iterdir()) == []  # no table, no plot, no folder
+
+
+def test_sweep_workers_default_to_the_machines_cores(capsys):
+    import argparse
+    import os
+
+    from evaluation import cli_sweep
+
+    parser = argparse.ArgumentParser()
+    cli_sweep.configure(parser)
+    assert parser.parse_args([]).workers == os.cpu_count()
+    with pytest.raises(SystemExit):
+        parser.parse_args(["--workers", "0"])
+    assert "must be 1 or more" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv, message", [
     (["--mission", "nowhere.plan"], "neither a thesis mission"),
     (["--param", "L2_TSTAR=1000"], "L2_TSTAR=1000.0 refused"),
     (["--param", "NO_SUCH_PARAM=1"], "NO_SUCH_PARAM"),

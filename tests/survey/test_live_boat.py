@@ -19,6 +19,7 @@ from survey import (
     watch_mission,
     wpl_text,
 )
+from survey.formats import planned_home
 from survey.vehicle import to_mission_items
 
 MISSIONS = [RICH, thesis_pattern("algal_bloom"), thesis_pattern("bowtie")] + [
@@ -93,7 +94,8 @@ async def test_clear_and_start(fake):
 async def test_files_we_write_import_into_mavsdk_identically():
     # MAVSDK's own importers read our .plan and WPL files as the items we upload. (They scale every
     # frame as degrees, so relative missions are checked by our reader only; for an ArduPilot
-    # autopilot they add their own home item, so a generic boat is used.)
+    # autopilot they add their own home item, so a generic boat is used.) MAVSDK's WPL importer
+    # takes every row as an item, so our home row comes first, at the mission's planned home.
     with FakeBoat(free_udp_port()) as fake:
         async with connect(url(fake.port), timeout_s=5) as boat:
             for mission in [m for m in MISSIONS if not m.is_relative]:
@@ -101,7 +103,15 @@ async def test_files_we_write_import_into_mavsdk_identically():
                 plan = await boat.mission_raw.import_qgroundcontrol_mission_from_string(plan_text(mission))
                 assert [item_key(i) for i in plan.mission_items] == ours
                 wpl = await boat.mission_raw.import_mission_planner_mission_from_string(wpl_text(mission))
-                assert [item_key(i) for i in wpl.mission_items] == ours
+                home, *items = wpl.mission_items
+                assert [i.seq for i in wpl.mission_items] == list(range(len(ours) + 1))
+
+                def content(key):  # all but seq and current, which the home row shifts
+                    return key[1:3] + key[4:]
+
+                assert [content(item_key(i)) for i in items] == [content(key) for key in ours]
+                lat, lon = planned_home(mission)
+                assert (home.frame, home.command, home.x, home.y) == (0, 16, round(lat * 1e7), round(lon * 1e7))
 
 
 @pytest.mark.parametrize(
@@ -162,3 +172,33 @@ async def test_watch_refuses_an_empty_mission(fake):
 def test_bad_waypoints_never_reach_the_wire():
     with pytest.raises(MissionError):
         mission_from_positions([(36.9, -122.0), (91.0, 0.0)])
+
+
+async def test_a_mission_planner_files_home_row_is_not_uploaded_as_a_waypoint(fake):
+    from test_model_formats import MISSION_PLANNER_FILE
+
+    from survey import parse_wpl
+
+    mission = parse_wpl(MISSION_PLANNER_FILE)
+    async with connect(url(fake.port), timeout_s=5) as boat:
+        await boat.upload(mission, verify=True)
+    sent = [(item.frame, item.x, item.y) for item in fake.mission_items]
+    assert sent == [(3, 369650000, -1220030000), (3, 369660000, -1220030000)]  # the file's two waypoints only
+    if fake.ardupilot:  # item 0 is the placeholder home the boat replaces with its own
+        assert (fake.stored[0].x, fake.stored[0].y) == (0, 0)
+
+
+def test_a_downloaded_home_item_becomes_the_missions_home():
+    from mavsdk.asyncio.plugins.mission_raw import MissionItem
+
+    from survey.vehicle import from_mission_items
+
+    def item(seq, frame, x, y):
+        return MissionItem(seq=seq, frame=frame, command=16, current=int(seq == 0), autocontinue=1, param1=0.0,
+                           param2=0.0, param3=0.0, param4=0.0, x=x, y=y, z=0.0, mission_type=0)
+
+    items = [item(0, 0, 369639382, -1220022534), item(1, 3, 369650000, -1220030000)]
+    mission = from_mission_items(items, home_first=True)
+    assert mission.home == (36.9639382, -122.0022534) and len(mission) == 1
+    assert from_mission_items([item(0, 0, 0, 0), *items[1:]], home_first=True).home is None  # no home yet
+    assert from_mission_items(items).home is None and len(from_mission_items(items)) == 2

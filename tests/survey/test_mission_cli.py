@@ -5,7 +5,7 @@ import pytest
 from fake_boat import FakeBoat, free_udp_port
 
 from seaslug.cli import main
-from survey import load_mission, thesis_mission, thesis_pattern
+from survey import load_mission, thesis_mission, thesis_pattern, thesis_start_pose
 
 
 def run(capsys, *argv):
@@ -54,7 +54,8 @@ def test_preview_prints_figures_json_and_map(capsys, tmp_path):
     assert code == 0
     assert "20 waypoints, 10.90 km, 18 turns" in out and "2 h 10 min" in out and "188.8 Wh" in out
     assert "actuators 96.8%" in out
-    code, out, _ = run(capsys, "preview", str(path), "--json", "--solar", "11.9", "--actuator-soc", "0.5", "--png", str(tmp_path / "m.png"))
+    code, out, _ = run(capsys, "preview", str(path), "--speed", "1.4", "--json", "--solar", "11.9", "--actuator-soc", "0.5",
+                       "--png", str(tmp_path / "m.png"))
     data = json.loads(out)
     assert code == 0 and data["total_length_m"] == pytest.approx(10900.0, abs=0.5) and data["electronics_soc_after"] == 1.0
     assert data["actuator_soc_after"] == pytest.approx(0.5 - 170.225 / 5280.0, abs=1e-5)
@@ -83,7 +84,13 @@ def test_the_thesis_bowtie_previews_without_turn_warnings(capsys, tmp_path):
         (["preview", "missing.plan"], "seaslug mission preview: cannot read missing.plan: No such file or directory"),
         (["preview", "GOOD", "--speed", "0"], "water speed must be a positive"),
         (["pattern", "rectangle", "--length", "100", "--width", "100", "--spacing", "0", "-o", "x.plan"], "spacing_m must be a positive"),
-        (["pattern", "rectangle", "--length", "100", "--width", "100", "-o", "x.kml"], "unknown extension"),
+        (["pattern", "rectangle", "--length", "100", "--width", "100", "-o", "x.kml"],
+         "cannot write .kml files (x.kml); use one of .plan, .waypoints, .txt, .csv"),
+        (["pattern", "bowtie", "-o", "nowhere/x.plan"], "cannot write nowhere/x.plan: the folder nowhere does not exist"),
+        (["preview", "GOOD", "--png", "nowhere/map.png"], "cannot write nowhere/map.png: the folder nowhere does not exist"),
+        (["preview", "GOOD", "--png", "map.jpg"], "cannot write .jpg files (map.jpg); use one of .png"),
+        (["download", "nowhere/back.plan", "--url", "udpin://127.0.0.1:9", "--timeout", "0.3"],
+         "seaslug mission download: cannot write nowhere/back.plan: the folder nowhere does not exist"),
         (["upload", "BAD"], "latitude 95.0 is not within -90..90 degrees"),
     ],
 )
@@ -96,7 +103,18 @@ def test_bad_input_is_one_sentence_and_non_zero(capsys, tmp_path, monkeypatch, a
     argv = [{"BAD": str(bad), "GOOD": str(good)}.get(a, a) for a in argv]
     code, out, err = run(capsys, *argv)
     assert code == 1 and message in err and len(err.strip().splitlines()) == 1
-    assert not (tmp_path / "x.plan").exists()
+    assert not (tmp_path / "x.plan").exists() and not (tmp_path / "nowhere").exists()
+
+
+def test_pattern_files_carry_the_boats_home(capsys, tmp_path):
+    plan, waypoints = tmp_path / "bowtie.plan", tmp_path / "bowtie.waypoints"
+    run(capsys, "pattern", "bowtie", "--home", "36.95,-122.01", "-o", str(plan))
+    assert json.loads(plan.read_text())["mission"]["plannedHomePosition"] == [36.95, -122.01, 0.0]
+    run(capsys, "pattern", "bowtie", "--anchor", "36.947,-122.015", "-o", str(waypoints))
+    assert load_mission(waypoints).home == (36.947, -122.015) and len(load_mission(waypoints)) == 4
+    run(capsys, "pattern", "thesis", "bowtie", "-o", str(plan))
+    start = thesis_start_pose("bowtie")
+    assert json.loads(plan.read_text())["mission"]["plannedHomePosition"] == [start.lat, start.lon, 0.0]
 
 
 def test_no_boat_is_one_sentence(capsys, tmp_path):
@@ -116,7 +134,7 @@ def test_upload_download_clear_start_watch_against_a_boat(capsys, tmp_path):
         code, out, _ = run(capsys, "download", str(tmp_path / "back.waypoints"), *connection)
         assert code == 0 and load_mission(tmp_path / "back.waypoints") == thesis_mission("trapezoid")
         code, out, _ = run(capsys, "download", *connection)
-        assert out.startswith("QGC WPL 110\n") and len(out.splitlines()) == 5
+        assert out.startswith("QGC WPL 110\n0\t1\t0\t16\t") and len(out.splitlines()) == 6  # home row, 4 items
         code, out, _ = run(capsys, "start", *connection)
         assert code == 0 and out.strip() == "mission started"
         code, out, err = run(capsys, "watch", *connection, "--link-timeout", "1")

@@ -1,10 +1,15 @@
 """Mission data model and file formats: validation, MAVLink resolution, lossless round trips."""
 import json
 import math
+import tempfile
+from dataclasses import replace
 
 import pytest
 
-from survey.formats import csv_text, load_mission, parse_csv, parse_plan, parse_wpl, plan_text, save_mission, wpl_text
+from sim.config import DEFAULT_START_LAT, DEFAULT_START_LON
+from survey.formats import (
+    csv_text, load_mission, parse_csv, parse_plan, parse_wpl, plan_text, planned_home, save_mission, wpl_text,
+)
 from survey.model import (
     FRAME_GLOBAL,
     FRAME_LOCAL_NED,
@@ -17,7 +22,7 @@ from survey.model import (
     mission_from_positions,
 )
 from survey.patterns import lawnmower_rectangle, triangle_dispersion
-from survey.thesis_missions import THESIS_MISSION_NAMES, thesis_mission
+from survey.thesis_missions import THESIS_MISSION_NAMES, thesis_mission, thesis_pattern, thesis_start_pose
 
 RICH = Mission(
     [
@@ -103,7 +108,8 @@ def test_capacity_is_checked_before_anything_is_sent():
 @pytest.mark.parametrize("mission", EXAMPLES, ids=lambda m: m.name or "mission")
 @pytest.mark.parametrize("write, read", [(plan_text, parse_plan), (wpl_text, parse_wpl)], ids=["plan", "wpl"])
 def test_plan_and_wpl_round_trip_unchanged(mission, write, read):
-    assert read(write(mission)) == mission
+    again = read(write(mission))
+    assert again == mission and again.home == planned_home(mission)
 
 
 @pytest.mark.parametrize("mission", EXAMPLES[1:], ids=lambda m: m.name or "mission")
@@ -137,11 +143,67 @@ def test_plan_file_is_what_qgroundcontrol_reads():
     assert plan["mission"]["plannedHomePosition"] == [36.963765, -122.00191, 0.0]
 
 
-def test_reads_a_mavproxy_style_wpl_file():
-    text = "QGC WPL 110\n0\t1\t0\t16\t0.000000\t0.000000\t0.000000\t0.000000\t36.963765\t-122.001910\t0.000000\t1\n" \
-           "1\t0\t3\t16\t0.00000000\t0.00000000\t0.00000000\t0.00000000\t36.96500000\t-122.00300000\t0.000000\t1\n"
-    mission = parse_wpl(text)
-    assert [(w.frame, w.x, w.y, w.param4) for w in mission.items] == [(0, 36.963765, -122.00191, 0.0), (3, 36.965, -122.003, 0.0)]
+# As Mission Planner saves a mission (ArduPilot's convention): row 0 is home, waypoints from row 1.
+MISSION_PLANNER_FILE = (
+    "QGC WPL 110\n"
+    "0\t1\t0\t16\t0\t0\t0\t0\t36.963765\t-122.001910\t12.340000\t1\n"
+    "1\t0\t3\t16\t0.00000000\t0.00000000\t0.00000000\t0.00000000\t36.96500000\t-122.00300000\t0.000000\t1\n"
+    "2\t0\t3\t16\t0.00000000\t0.00000000\t0.00000000\t0.00000000\t36.96600000\t-122.00300000\t0.000000\t1\n"
+)
+
+
+def test_a_mission_planner_files_home_row_is_home_not_a_waypoint():
+    mission = parse_wpl(MISSION_PLANNER_FILE)
+    assert [(w.frame, w.x, w.y, w.param4) for w in mission.items] == [(3, 36.965, -122.003, 0.0), (3, 36.966, -122.003, 0.0)]
+    assert mission.home == (36.963765, -122.00191)
+    assert parse_wpl("QGC WPL 110\n0\t1\t0\t16\t0\t0\t0\t0\t0\t0\t0\t1\n").home is None  # a tool that knew no home
+
+
+@pytest.mark.parametrize("mission", EXAMPLES, ids=lambda m: m.name or "mission")
+def test_wpl_we_write_has_home_in_row_0_so_pymavlink_keeps_every_waypoint(mission):
+    from pymavlink import mavwp
+
+    text = wpl_text(mission)
+    rows = [line.split("\t") for line in text.splitlines()[1:]]
+    assert [int(row[0]) for row in rows] == list(range(len(mission) + 1))
+    assert rows[0][1:4] == ["1", "0", "16"]  # current, MAV_FRAME_GLOBAL, NAV_WAYPOINT: Mission Planner's home row
+    assert (float(rows[0][8]), float(rows[0][9])) == planned_home(mission)
+    loader = mavwp.MAVWPLoader()  # what MAVProxy's `wp load` reads; for ArduPilot it sends row 0 as home
+    with tempfile.NamedTemporaryFile("w", suffix=".waypoints") as file:
+        file.write(text)
+        file.flush()
+        assert loader.load(file.name) == len(mission) + 1
+    assert [(loader.wp(k + 1).command, loader.wp(k + 1).x, loader.wp(k + 1).y) for k in range(len(mission))] == \
+        [(w.command, pytest.approx(w.x), pytest.approx(w.y)) for w in mission.items]
+
+
+def test_planned_home_is_where_the_boat_starts():
+    relative = thesis_pattern("bowtie")
+    assert relative.home is None and planned_home(relative) == (DEFAULT_START_LAT, DEFAULT_START_LON)  # the SITL boat
+    assert planned_home(replace(relative, home=(36.95, -122.01))) == (36.95, -122.01)
+    assert planned_home(relative.anchored(36.95, -122.01)) == (36.95, -122.01)
+    start = thesis_start_pose("bowtie")
+    assert planned_home(thesis_mission("bowtie")) == (start.lat, start.lon)  # the thesis' start, 134 m off WP 1
+    assert planned_home(mission_from_positions([(36.9, -122.0), (36.91, -122.0)])) == (36.9, -122.0)
+
+
+def test_a_relative_plan_carries_a_planned_home_where_the_boat_is():
+    plan = json.loads(plan_text(thesis_pattern("trapezoid")))
+    assert plan["mission"]["plannedHomePosition"] == [DEFAULT_START_LAT, DEFAULT_START_LON, 0.0]
+    with_home = replace(thesis_pattern("trapezoid"), home=(36.95, -122.01))
+    assert parse_plan(plan_text(with_home)).home == (36.95, -122.01)
+    assert parse_wpl(wpl_text(with_home)).home == (36.95, -122.01)
+
+
+def test_a_plan_without_planned_home_or_at_0_0_has_no_home():
+    plan = json.loads(plan_text(RICH))
+    plan["mission"]["plannedHomePosition"] = [0, 0, 0]
+    assert parse_plan(json.dumps(plan)).home is None
+    del plan["mission"]["plannedHomePosition"]
+    assert parse_plan(json.dumps(plan)).home is None
+    plan["mission"]["plannedHomePosition"] = [95.0, 0.0, 0.0]
+    with pytest.raises(MissionError, match="plannedHomePosition: home .*not a position"):
+        parse_plan(json.dumps(plan))
 
 
 @pytest.mark.parametrize(

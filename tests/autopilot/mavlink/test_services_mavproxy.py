@@ -14,6 +14,8 @@ from autopilot.core import AutopilotCore
 from autopilot.mavlink import MavlinkServices
 from autopilot.shell import AutopilotShell
 from gcs_bridge.link import MavlinkLink
+from survey.formats import wpl_text
+from survey.model import mission_from_positions
 
 MAVPROXY = Path(sys.executable).with_name("mavproxy.py")
 WAYPOINTS = """QGC WPL 110
@@ -30,8 +32,13 @@ def free_udp_port() -> int:
         return probe.getsockname()[1]
 
 
-async def test_mavproxy_wp_load(tmp_path):
-    (tmp_path / "mission.waypoints").write_text(WAYPOINTS)
+# The same three waypoints as seaslug writes them: its home row 0 keeps MAVProxy from losing one.
+SEASLUG_WAYPOINTS = wpl_text(mission_from_positions([(36.964, -122.002), (36.965, -122.002), (36.965, -122.0005)]))
+
+
+@pytest.mark.parametrize("waypoints", [WAYPOINTS, SEASLUG_WAYPOINTS], ids=["mission_planner_file", "seaslug_file"])
+async def test_mavproxy_wp_load(tmp_path, waypoints):
+    (tmp_path / "mission.waypoints").write_text(waypoints)
     port = free_udp_port()
     core = AutopilotCore()
     services = MavlinkServices(core, profile="rover", telemetry="full")
