@@ -82,11 +82,11 @@ def run(args: argparse.Namespace) -> int:
         print(f"seaslug evaluate: {exc}", file=sys.stderr)
         return 2
     spec = spec_from_args(args)
-    bar = None if args.no_progress else tqdm(unit="sim s", desc=f"evaluate {args.mission}", file=sys.stderr)
+    bar = None if args.no_progress else tqdm(unit="m", desc=f"evaluate {args.mission}", file=sys.stderr)
 
-    def progress(mission_time: float, horizon: float) -> None:
-        bar.total = round(horizon)
-        bar.update(round(mission_time) - bar.n)
+    def progress(done_m: float, path_m: float) -> None:
+        bar.total = round(path_m)
+        bar.update(round(done_m) - bar.n)
 
     try:
         record = evaluate(spec, progress if bar is not None else None)

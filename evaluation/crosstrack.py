@@ -59,6 +59,20 @@ def track_crosstrack(legs: list[Leg], leg_index: np.ndarray, north: np.ndarray, 
     return errors
 
 
+def distance_along(legs: list[Leg], leg_index: int, north: float, east: float) -> float:
+    """Metres of the mission covered by a boat at (north, east) steering leg `leg_index`: the legs
+    before it in full, plus its position projected onto that leg (clamped to the leg)."""
+    if not 0 <= leg_index < len(legs):
+        return 0.0
+    leg = legs[leg_index]
+    done = sum(earlier.length for earlier in legs[:leg_index])
+    length = leg.length
+    if length == 0.0:
+        return done
+    along = ((north - leg.start[0]) * (leg.end[0] - leg.start[0]) + (east - leg.start[1]) * (leg.end[1] - leg.start[1])) / length
+    return done + min(max(along, 0.0), length)
+
+
 def acquisition_index(errors: np.ndarray) -> int | None:
     """Index of the first sample whose |error| is below `ACQUIRED_BELOW_M`; None if never."""
     below = np.flatnonzero(np.abs(np.nan_to_num(errors, nan=np.inf)) < ACQUIRED_BELOW_M)

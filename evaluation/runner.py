@@ -21,8 +21,9 @@ import numpy as np
 from autopilot.api import EventKind, MissionItem, Mode
 from evaluation.core_driver import CoreDriver
 from autopilot.datalogger import Datalogger
+from evaluation.crosstrack import distance_along, mission_legs
 from evaluation.lockstep import Lockstep
-from evaluation.track import ENDED_COMPLETE, ENDED_HORIZON, NO_LEG, TrackRecord, make_record
+from evaluation.track import ENDED_COMPLETE, ENDED_HORIZON, NO_LEG, RunConditions, TrackRecord, make_record
 from sim.config import DEFAULT_START_LAT, DEFAULT_START_LON
 from survey import geodesy
 from survey.formats import load_mission
@@ -135,7 +136,9 @@ def make_core():
 
 
 def evaluate(spec: EvaluationSpec, progress: Callable[[float, float], None] | None = None) -> TrackRecord:
-    """Fly the mission of `spec`; `progress(mission_time_s, horizon_s)` is called about once a sim minute."""
+    """Fly the mission of `spec`; `progress(done_m, path_m)`, the distance covered along the mission
+    path (the approach from the start included) of its length, is called about once a sim minute
+    and when the run ends: with done_m == path_m when the mission completes."""
     name, mission, start = resolve_mission(spec.mission)
     items = mission_items(mission)
     waypoints = [(w.x, w.y) for w in mission.positions]
@@ -160,13 +163,14 @@ def evaluate(spec: EvaluationSpec, progress: Callable[[float, float], None] | No
             raise EvaluationError(f"mission {name} refused: {change.result.value} {change.reason}")
         if logger is not None:
             logger.record_params(0.0, {s.name: core.params.get(s.name) for s in core.params.specs()})
-        return _fly(plant, core, driver, logger, name, waypoints_ne, horizon, progress, wall_start)
+        conditions = RunConditions(spec.sea_state, tuple(spec.current_ne), spec.seed)
+        return _fly(plant, core, driver, logger, name, conditions, waypoints_ne, horizon, progress, wall_start)
     finally:
         if logger is not None:
             logger.close()
 
 
-def _fly(plant, core, driver, logger, name, waypoints_ne, horizon, progress, wall_start) -> TrackRecord:
+def _fly(plant, core, driver, logger, name, conditions, waypoints_ne, horizon, progress, wall_start) -> TrackRecord:
     # The heartbeat is journalled by the driver (replay repeats it), so the harness sends none itself.
     lock = Lockstep(plant, core, PERIOD_S, gcs_heartbeat_period=None)
 
@@ -200,6 +204,8 @@ def _fly(plant, core, driver, logger, name, waypoints_ne, horizon, progress, wal
     steering_to, in_auto, ended = NO_LEG, False, ""
     seen_events = len(lock.events)
     next_progress = 60.0
+    legs = mission_legs((0.0, 0.0), waypoints_ne)
+    path_m = sum(leg.length for leg in legs)
     energy_start = _energy_wh(plant.truth)
     mission_time = 0.0
     events = lock.events
@@ -223,12 +229,14 @@ def _fly(plant, core, driver, logger, name, waypoints_ne, horizon, progress, wal
         leg.append(steering_to if in_auto else NO_LEG)
         if not ended and mission_time >= horizon:
             ended = ENDED_HORIZON
-        if progress is not None and mission_time >= next_progress:
-            progress(mission_time, horizon)
+        if progress is not None and (ended or mission_time >= next_progress):
+            done = path_m if ended == ENDED_COMPLETE else distance_along(legs, steering_to, vessel.north_m, vessel.east_m)
+            progress(done, path_m)
             next_progress += 60.0
     return make_record(name, np.arange(len(north)) * PERIOD_S, north, east, leg, (0.0, 0.0), waypoints_ne,
                        switches, energy_wh=_energy_wh(plant.truth) - energy_start, ended=ended,
-                       wall_s=time.perf_counter() - wall_start, simulated_s=lock.tick * PERIOD_S)
+                       wall_s=time.perf_counter() - wall_start, simulated_s=lock.tick * PERIOD_S,
+                       conditions=conditions)
 
 
 def _arm_and_start(driver: CoreDriver, t: float) -> str:

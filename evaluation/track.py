@@ -15,6 +15,23 @@ ENDED_HORIZON = "horizon reached"
 
 
 @dataclass(frozen=True)
+class RunConditions:
+    """The conditions a run was flown in, as its plots and their file names say them."""
+
+    sea_state: str = "calm"
+    current_ne: tuple[float, float] = (0.0, 0.0)  # m/s
+    seed: int = 0
+
+    def describe(self) -> str:
+        north, east = self.current_ne
+        return f"sea state {self.sea_state}, current {north:g} N {east:g} E m/s, seed {self.seed}"
+
+    def file_tag(self) -> str:
+        north, east = self.current_ne
+        return f"{self.sea_state}_current{north:g}N{east:g}E_seed{self.seed}"
+
+
+@dataclass(frozen=True)
 class TrackRecord:
     mission: str
     t: np.ndarray                 # s since the mission started
@@ -29,6 +46,7 @@ class TrackRecord:
     ended: str                    # ENDED_COMPLETE, ENDED_HORIZON or "fault: <the core's reason>"
     wall_s: float                 # wall-clock time the run took
     simulated_s: float            # simulated time of the whole run, the wait for a fix included
+    conditions: RunConditions = RunConditions()
 
     @property
     def path_crosstrack(self) -> np.ndarray:
@@ -73,11 +91,11 @@ class TrackRecord:
 def make_record(mission: str, t: Sequence[float], north: Sequence[float], east: Sequence[float],
                 leg: Sequence[int], start_ne: tuple[float, float], waypoints_ne: list[tuple[float, float]],
                 switches: list[tuple[float, float, float]], energy_wh: float, ended: str,
-                wall_s: float, simulated_s: float) -> TrackRecord:
+                wall_s: float, simulated_s: float, conditions: RunConditions = RunConditions()) -> TrackRecord:
     """A record from per-tick samples; `leg` is the waypoint index steered to (out of range = NO_LEG)."""
     legs = np.asarray(leg, dtype=int)
     legs = np.where((legs >= 0) & (legs < len(waypoints_ne)), legs, NO_LEG)
     north_a, east_a = np.asarray(north, dtype=float), np.asarray(east, dtype=float)
     errors = track_crosstrack(mission_legs(start_ne, waypoints_ne), legs, north_a, east_a)
     return TrackRecord(mission, np.asarray(t, dtype=float), north_a, east_a, legs, errors, start_ne,
-                       list(waypoints_ne), list(switches), energy_wh, ended, wall_s, simulated_s)
+                       list(waypoints_ne), list(switches), energy_wh, ended, wall_s, simulated_s, conditions)

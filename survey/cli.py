@@ -25,6 +25,7 @@ from survey import (
     Outcome,
     VehicleError,
     connect,
+    flown_water_speed_mps,
     lawnmower_over,
     lawnmower_rectangle,
     load_mission,
@@ -61,8 +62,15 @@ def _connection_options(parser: argparse.ArgumentParser) -> None:
 
 
 def _speed_option(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--speed", type=float, default=1.4,
-                        help="water speed in m/s (default 1.4: full throttle with a CTD payload, thesis §5.3.1)")
+    parser.add_argument("--speed", type=float, default=None,
+                        help="water speed in m/s (default: the SITL boat's speed at --throttle, "
+                             f"{flown_water_speed_mps():g} m/s at the default MIS_THROTTLE)")
+    parser.add_argument("--throttle", type=float, default=None,
+                        help="the throttle the boat flies the mission at, 0..1 (default: the MIS_THROTTLE default)")
+
+
+def _water_speed(args: argparse.Namespace) -> float:
+    return args.speed if args.speed is not None else flown_water_speed_mps(args.throttle)
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -163,7 +171,7 @@ def _generate(args: argparse.Namespace) -> Mission:
 
 def _print_preview(args: argparse.Namespace, mission: Mission) -> None:
     config = PowerConfig(initial_electronics_soc=args.electronics_soc, initial_actuator_soc=args.actuator_soc)
-    result = preview_mission(mission, args.speed, args.solar, config, args.switch_radius, args.start)
+    result = preview_mission(mission, _water_speed(args), args.solar, config, args.switch_radius, args.start)
     if args.png:
         plot_mission(mission, args.png)
     if args.json:
@@ -207,15 +215,17 @@ async def _with_boat(args: argparse.Namespace) -> int:
 async def _watch(args: argparse.Namespace, boat) -> int:
     from tqdm import tqdm
 
-    bar = tqdm(total=1, unit="wp", dynamic_ncols=True, file=sys.stderr)
+    # Progress is distance along the mission path; the one ETA is the status line's, from the boat's speed.
+    bar = tqdm(total=1, unit="m", dynamic_ncols=True, file=sys.stderr,
+               bar_format="{percentage:3.0f}%|{bar}| {n:.0f}/{total:.0f} m{postfix}")
 
     def show(status) -> None:
-        bar.total = status.total
-        bar.n = status.current
+        bar.total = max(status.path_m, 1.0)
+        bar.n = status.done_m if status.outcome is not Outcome.COMPLETE else bar.total
         bar.set_postfix_str(status.line(), refresh=True)
 
     try:
-        final = await watch_mission(boat, args.speed, show, link_timeout_s=args.link_timeout)
+        final = await watch_mission(boat, _water_speed(args), show, link_timeout_s=args.link_timeout)
     finally:
         bar.close()
     if final.outcome is Outcome.COMPLETE:

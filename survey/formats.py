@@ -35,6 +35,7 @@ from survey.model import (
     MissionError,
     Waypoint,
 )
+from survey.preview import flown_water_speed_mps
 
 WPL_HEADER = "QGC WPL 110"
 QGC_VEHICLE_TYPE_SURFACE_BOAT = 11  # MAV_TYPE_SURFACE_BOAT
@@ -80,10 +81,10 @@ def plan_text(mission: Mission) -> str:
         "geoFence": {"circles": [], "polygons": [], "version": 2},
         "groundStation": "seaslug",
         "mission": {
-            "cruiseSpeed": 1.4,
+            "cruiseSpeed": flown_water_speed_mps(),
             "firmwareType": QGC_FIRMWARE_GENERIC,
             "globalPlanAltitudeMode": 1,
-            "hoverSpeed": 1.4,
+            "hoverSpeed": flown_water_speed_mps(),
             "items": items,
             "plannedHomePosition": home,
             "vehicleType": QGC_VEHICLE_TYPE_SURFACE_BOAT,

@@ -154,6 +154,12 @@ class Mission:
         return tuple(item for item in self.items if item.has_position)
 
     @property
+    def position_numbers(self) -> tuple[int, ...]:
+        """The waypoint number of each positioned item as QGroundControl shows it: the item's place in
+        the mission counted from 1 (home, ArduPilot's item 0, is 0)."""
+        return tuple(k + 1 for k, item in enumerate(self.items) if item.has_position)
+
+    @property
     def is_relative(self) -> bool:
         """True when every positioned item is an offset from the boat's position at mission start."""
         positions = self.positions

@@ -16,7 +16,10 @@ from pathlib import Path
 
 from autopilot.guidance.corner_plan import corner_plan
 from autopilot.guidance.turns import min_turn_radius
+from autopilot.params import PARAMETERS
+from sim.config import PlantConfig
 from sim.power import PowerConfig, mission_energy_budget
+from sim.vessel import SPEED_CURVES
 from survey import geodesy
 from survey.model import Mission, MissionError
 
@@ -56,6 +59,17 @@ class MissionPreview:
         data = asdict(self)
         data["warnings"] = list(self.warnings)
         return json.dumps(data, indent=2)
+
+
+def flown_water_speed_mps(throttle: float | None = None) -> float:
+    """The SITL boat's water speed at the throttle it flies a mission at: `throttle`, by default the
+    autopilot's MIS_THROTTLE default, through the plant's throttle-to-speed curve (thesis eq. 3.4:
+    1.9 m/s at full throttle)."""
+    if throttle is None:
+        throttle = next(spec.default for spec in PARAMETERS if spec.name == "MIS_THROTTLE")
+    if not (math.isfinite(throttle) and 0.0 < throttle <= 1.0):
+        raise MissionError(f"the throttle must be above 0 and at most 1, got {throttle!r}")
+    return SPEED_CURVES[PlantConfig().speed_curve](throttle)
 
 
 def path_legs(mission: Mission, start: tuple[float, float] | None = None) -> list[Leg]:
@@ -108,12 +122,13 @@ def preview_mission(
     if not (math.isfinite(switch_radius_m) and switch_radius_m > 0.0):
         raise MissionError(f"the switch radius must be a positive number of metres, got {switch_radius_m!r}")
     legs = path_legs(mission, start)
+    numbers = mission.position_numbers
     warnings: list[str] = []
     limit_deg = max_turn_deg(switch_radius_m)
     for leg in legs:
         if leg.length_m < switch_radius_m:
             warnings.append(
-                f"leg {_leg_name(leg)} is {leg.length_m:.1f} m, shorter than the {switch_radius_m:g} m switch radius: "
+                f"leg {_leg_name(leg, numbers)} is {leg.length_m:.1f} m, shorter than the {switch_radius_m:g} m switch radius: "
                 "the boat will switch past its end at once"
             )
     deflections = []
@@ -125,7 +140,7 @@ def preview_mission(
             continue   # flown by a planned corner
         if turn > limit_deg:
             warnings.append(
-                f"the turn at waypoint {outgoing.start_index + 1} is {turn:.0f} deg, sharper than the {limit_deg:.0f} deg "
+                f"the turn at waypoint {numbers[outgoing.start_index]} is {turn:.0f} deg, sharper than the {limit_deg:.0f} deg "
                 f"the boat makes from a {switch_radius_m:g} m switch radius (minimum turn radius {MIN_TURN_RADIUS_M:.1f} m): "
                 "expect an overshoot"
             )
@@ -155,14 +170,17 @@ def preview_mission(
     )
 
 
-def _leg_name(leg: Leg) -> str:
-    return "start->1" if leg.start_index < 0 else f"{leg.start_index + 1}->{leg.start_index + 2}"
+def _leg_name(leg: Leg, numbers: tuple[int, ...]) -> str:
+    """The leg by its end waypoints' numbers (QGC's), e.g. "2->3"."""
+    if leg.start_index < 0:
+        return f"start->{numbers[0]}"
+    return f"{numbers[leg.start_index]}->{numbers[leg.start_index + 1]}"
 
 
 def plot_mission(mission: Mission, path: str | Path, title: str | None = None) -> None:
     """Write a PNG map of the planned path in metres north/east (of the first waypoint, or of the
     boat's start for a relative mission), marked like the thesis' figures: start green triangle,
-    end red square, waypoints numbered."""
+    end red square, waypoints numbered as QGroundControl numbers them (WP 1 is the first item)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -185,8 +203,8 @@ def plot_mission(mission: Mission, path: str | Path, title: str | None = None) -
     axes.plot(east[0], north[0], "g^", markersize=10, label="start")
     axes.plot(east[-1], north[-1], "rs", markersize=9, label="end")
     first_label = 1 if mission.is_relative else 0
-    for number, (n, e) in enumerate(points[first_label:], start=1):
-        axes.annotate(str(number), (e, n), textcoords="offset points", xytext=(4, 4), fontsize=8)
+    for number, (n, e) in zip(mission.position_numbers, points[first_label:]):
+        axes.annotate(f"WP {number}", (e, n), textcoords="offset points", xytext=(4, 4), fontsize=8)
     axes.set_xlabel("east (m)")
     axes.set_ylabel("north (m)")
     axes.set_aspect("equal", adjustable="datalim")

@@ -3,7 +3,7 @@ time, plus the thin asyncio shell that feeds it from MAVSDK.
 
 `MissionWatch` turns MISSION_CURRENT, MISSION_ITEM_REACHED, NAV_CONTROLLER_OUTPUT, HEARTBEAT,
 BATTERY_STATUS and ground speed into a `WatchStatus`: current waypoint of n, crosstrack, distance
-to go, ETA, battery, and an outcome. The mission is complete when its last item is reached. It
+done and to go along the mission path, ETA, battery, and an outcome. The mission is complete when its last item is reached. It
 fails on Fault (HEARTBEAT system_status CRITICAL or EMERGENCY: the SeaSlug reports Fault that way,
 its custom_mode reads Hold), when the boat leaves Auto for longer than `left_auto_grace_s` before
 the last item, or when no HEARTBEAT arrives for `link_timeout_s`.
@@ -37,16 +37,24 @@ class Outcome(enum.Enum):
 
 @dataclass(frozen=True)
 class WatchStatus:
-    current: int  # 1-based number of the item being sailed to (0 before start)
+    current: int  # 1-based number of the item being sailed to (0 before start), as QGC numbers it
     total: int
     crosstrack_m: float
     distance_to_go_m: float
+    path_m: float  # length of the mission path from its first waypoint to its last
     eta_s: float
     battery_percent: dict[int, float]  # per BATTERY_STATUS id, where the boat knows the charge
     battery_voltage_v: dict[int, float]
     in_auto: bool
     outcome: Outcome
     reason: str = ""
+
+    @property
+    def done_m(self) -> float:
+        """Metres of the mission path behind the boat (0 on the way to the first waypoint)."""
+        if math.isnan(self.distance_to_go_m):
+            return 0.0
+        return min(max(self.path_m - self.distance_to_go_m, 0.0), self.path_m)
 
     def line(self) -> str:
         banks = sorted(set(self.battery_percent) | set(self.battery_voltage_v))
@@ -176,6 +184,7 @@ class MissionWatch:
         speed = self._groundspeed if self._groundspeed >= MIN_MEASURED_SPEED_MPS else self.water_speed_mps
         return WatchStatus(
             current=number, total=self.total, crosstrack_m=self._crosstrack, distance_to_go_m=to_go,
+            path_m=self._after_position[0] if self._after_position else 0.0,
             eta_s=to_go / speed if math.isfinite(to_go) else math.nan, battery_percent=dict(self._batteries),
             battery_voltage_v=dict(self._voltages),
             in_auto=self._in_auto, outcome=outcome, reason=reason,

@@ -39,9 +39,21 @@ def test_a_waypoint_file_with_current_seed_and_parameter(tmp_path, capsys):
     summary = json.loads(out.read_text())
     assert summary["mission"] == "line" and summary["waypoints_total"] == 3
     assert summary["waypoints_reached"] >= 1   # the boat starts on waypoint 0
-    assert sorted(p.name for p in plots.iterdir()) == ["line_crosstrack_hist.png", "line_crosstrack_legs.png",
-                                                       "line_track.png"]
+    stem = "line_calm_current0.1N-0.05E_seed3"
+    assert sorted(p.name for p in plots.iterdir()) == [f"{stem}_crosstrack_hist.png", f"{stem}_crosstrack_legs.png",
+                                                       f"{stem}_track.png"]
     assert "waypoints reached" in capsys.readouterr().out
+
+
+def test_the_progress_bar_reaches_100_percent_when_the_mission_completes(tmp_path, capsys):
+    start = thesis_start_pose("trapezoid")
+    plan = tmp_path / "short.waypoints"
+    save_mission(mission_from_positions([(start.lat, start.lon), (start.lat, start.lon + 0.002)]), plan)
+    assert main(["evaluate", "--mission", str(plan)]) == 0
+    captured = capsys.readouterr()
+    assert "waypoints reached 2/2" in captured.out
+    final = captured.err.replace("\r", "\n").strip().splitlines()[-1]
+    assert final.startswith("evaluate ") and "100%" in final  # distance along the path, all of it
 
 
 @pytest.mark.parametrize("argv, message", [
@@ -60,7 +72,7 @@ def test_outputs_in_a_missing_folder_are_refused_before_the_run(tmp_path, monkey
 
 def test_a_plots_folder_is_made_when_its_parent_exists(tmp_path, capsys):
     assert main(["evaluate", "--mission", "bowtie", "--horizon", "5", "--no-progress", "--plots", str(tmp_path / "new")]) == 0
-    assert len(list((tmp_path / "new").glob("bowtie_*.png"))) == 3
+    assert len(list((tmp_path / "new").glob("bowtie_calm_current0N0E_seed0_*.png"))) == 3
 
 
 @pytest.mark.parametrize("argv, message", [

@@ -91,6 +91,7 @@ def test_the_thesis_bowtie_previews_without_turn_warnings(capsys, tmp_path):
         (["preview", "GOOD", "--png", "map.jpg"], "cannot write .jpg files (map.jpg); use one of .png"),
         (["download", "nowhere/back.plan", "--url", "udpin://127.0.0.1:9", "--timeout", "0.3"],
          "seaslug mission download: cannot write nowhere/back.plan: the folder nowhere does not exist"),
+        (["preview", "GOOD", "--throttle", "0"], "the throttle must be above 0 and at most 1"),
         (["upload", "BAD"], "latitude 95.0 is not within -90..90 degrees"),
     ],
 )
@@ -104,6 +105,17 @@ def test_bad_input_is_one_sentence_and_non_zero(capsys, tmp_path, monkeypatch, a
     code, out, err = run(capsys, *argv)
     assert code == 1 and message in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "x.plan").exists() and not (tmp_path / "nowhere").exists()
+
+
+def test_preview_flies_at_the_sitl_boats_speed_at_its_throttle(capsys, tmp_path):
+    # MIS_THROTTLE defaults to full throttle, where the SITL plant does 1.9 m/s (thesis eq. 3.4)
+    path = tmp_path / "bowtie.plan"
+    run(capsys, "pattern", "bowtie", "-o", str(path))
+    code, out, _ = run(capsys, "preview", str(path))
+    assert code == 0 and "1.30 km" in out and "at 1.9 m/s: 0 h 11 min" in out  # 1300 m / 1.9 m/s = 11.4 min
+    code, out, _ = run(capsys, "preview", str(path), "--throttle", "0.5", "--json")
+    assert json.loads(out)["water_speed_mps"] == pytest.approx(0.95)
+    assert json.loads(path.read_text())["mission"]["cruiseSpeed"] == pytest.approx(1.9)
 
 
 def test_pattern_files_carry_the_boats_home(capsys, tmp_path):
@@ -138,7 +150,9 @@ def test_upload_download_clear_start_watch_against_a_boat(capsys, tmp_path):
         code, out, _ = run(capsys, "start", *connection)
         assert code == 0 and out.strip() == "mission started"
         code, out, err = run(capsys, "watch", *connection, "--link-timeout", "1")
-        assert code == 0 and "mission complete: the boat reached the last of 4 items" in out and "4/4" in err
+        assert code == 0 and "mission complete: the boat reached the last of 4 items" in out and "wp 4/4" in err
+        final = err.replace("\r", "\n").strip().splitlines()[-1]
+        assert final.startswith("100%|") and " 2300/2300 m, wp 4/4 " in final and final.count("ETA") == 1
         code, out, _ = run(capsys, "clear", *connection)
         assert code == 0 and fake.mission_items == []
         code, _, err = run(capsys, "upload", str(plan), "--capacity", "3", *connection)

@@ -38,6 +38,22 @@ def test_progress_distance_to_go_and_eta():
     assert w.status(1.0).line() == "wp 2/4 xtrack -1.5 m to go 240 m ETA 2.0 min battery ?"
 
 
+def test_progress_is_distance_along_the_mission_not_the_waypoint_index():
+    w = watch()
+    assert w.status(0.0).path_m == pytest.approx(300.0) and w.status(0.0).done_m == 0.0
+    w.mission_current(1.0, 0)
+    w.nav_output(1.0, 0.0, 35.0)  # still on the way to the first waypoint: nothing of the mission done
+    assert w.status(1.0).done_m == 0.0
+    w.mission_current(2.0, 1)
+    w.nav_output(2.0, 0.0, 40.0)  # 60 m along the first 100 m leg
+    assert w.status(2.0).done_m == pytest.approx(60.0)
+    w.mission_current(3.0, 3)
+    w.nav_output(3.0, 0.0, 90.0)  # the last leg just begun: 2 of 4 items passed, but 210 of 300 m done
+    assert w.status(3.0).done_m == pytest.approx(210.0)
+    w.item_reached(4.0, 3)
+    assert w.status(4.0).done_m == pytest.approx(300.0) and w.status(4.0).outcome is Outcome.COMPLETE
+
+
 def test_completion_on_the_last_item_reached_even_when_hold_follows():
     w = watch()
     for seq in range(4):

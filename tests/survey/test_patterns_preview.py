@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from sim.power import PowerConfig, actuator_power_w, bank_endurance_h, mission_energy_budget
-from survey.model import Mission, MissionError, Waypoint, mission_from_offsets
+from survey.model import FRAME_MISSION, Mission, MissionError, Waypoint, mission_from_offsets
 from survey.patterns import lawnmower_polygon, lawnmower_rectangle, out_and_back, spacing_for, triangle_dispersion
 from survey.preview import MIN_TURN_RADIUS_M, max_turn_deg, path_legs, plot_mission, preview_mission
 from survey.thesis_missions import (
@@ -189,6 +189,16 @@ def test_preview_warns_about_short_legs_and_sharp_turns():
     assert preview.turns == 2 and preview.shortest_leg_m == pytest.approx(6.0)
     wider = preview_mission(mission, 1.0, switch_radius_m=200.0)
     assert not any("turn at" in w for w in wider.warnings)
+
+
+def test_warnings_number_waypoints_as_qgroundcontrol_counts_mission_items():
+    # a speed change as item 2 moves every later waypoint's number on by one, as in QGC's plan view
+    plain = mission_from_offsets([(0.0, 0.0), (200.0, 0.0), (206.0, 0.0), (206.0, 100.0), (216.0, 0.0)])
+    speed = Waypoint(0.0, 0.0, frame=FRAME_MISSION, command=178, param2=1.0)
+    mission = Mission([plain.items[0], speed, *plain.items[1:]])
+    assert mission.position_numbers == (1, 3, 4, 5, 6)
+    assert preview_mission(mission, 1.0).warnings[0].startswith("leg 3->4 is 6.0 m")
+    assert "the turn at waypoint 5 is 174 deg" in preview_mission(mission, 1.0).warnings[1]
 
 
 def test_preview_json_and_start_position():
