@@ -5,16 +5,21 @@ timestamp in microseconds since the Unix epoch followed by one MAVLink packet, s
 `mavutil.mavlink_connection(path)`, `mavlogdump.py` and MAVExplorer read it unchanged.
 
 What the logger writes itself, as MAVLink 2 packets from component `LOGGER_COMPONENT_ID`:
-- CONTROLLER_DATA, one per control tick (thesis appendix A, firmware facts §7);
-- CAN_FRAME, one per CAN frame handed to the core on that tick (`bus` 0; extended ids carry bit 31),
-  which is what lets `evaluation.replay` feed a run back through the core bit for bit;
-- PARAM_VALUE for every parameter at the first `record_params` call and for each one that changes.
+- LOG_SETUP (SeaSlug dialect) first: the MAVLink ids, identity profile and stream set of the services;
+- PARAM_VALUE for every parameter at the first `record_params` call and for each one that changes;
+- per control step, after the step's inputs (the MAVLink messages handed to the services, then one
+  CAN_FRAME per CAN frame handed to the core, `bus` 0, extended ids with bit 31): CONTROL_STEP
+  (SeaSlug dialect) with the exact step time, then what the step sent, then CONTROLLER_DATA (thesis
+  appendix A, firmware facts §7). That is what lets `evaluation.replay` run a log back through the
+  same core and services bit for bit.
+Both SeaSlug records are ordinary MAVLink 2 packets: tools without the dialect skip them as unknown
+messages, as they skip CONTROLLER_DATA.
 
 Size: at 100 Hz with every CAN frame and the radio stream set the log grows about 25 kB/s (about
 2.2 GB a day). A file that reaches `max_file_bytes` (256 MiB by default, `[log] max_file_mb`) is closed
-and the next one opened with the next serial; nothing is ever overwritten, and every file restates all
-parameters, so each one replays on its own. The logger itself deletes nothing: the shell applies the
-retention of `[log] keep_mb` / `keep_days` (`autopilot.log_retention`).
+and the next one opened with the next serial; nothing is ever overwritten, and every file restates the
+setup and all parameters. The logger itself deletes nothing: the shell applies the retention of
+`[log] keep_mb` / `keep_days` (`autopilot.log_retention`).
 
 Crash safety: records are written with `os.write` (no user-space buffer survives a crash) as soon as
 the oldest unwritten one is `FLUSH_INTERVAL_S` old in log time, so a kill -9 loses at most that much.
@@ -36,7 +41,8 @@ from typing import Iterable, Mapping, Sequence
 import can
 
 import mavlink_dialect
-from autopilot.api import VehicleSnapshot
+from mavlink_dialect.frames import int_scale
+from autopilot.api import MissionItem, VehicleSnapshot
 from autopilot.health.faults import PRIMARY_ERROR_BITS
 from canbus.nodes import PrimaryError
 from mavlink_dialect.modes import SeaSlugMode
@@ -50,6 +56,7 @@ DEFAULT_MAX_FILE_BYTES = 256 * 1024 * 1024
 CAN_EXTENDED_FLAG = 0x8000_0000  # MAVLink CAN_FRAME.id convention for 29-bit ids
 PARAM_TYPE_REAL32 = 9            # MAV_PARAM_TYPE_REAL32: every SeaSlug parameter travels as float
 DIRECTIONS = ("in", "out")
+NO_CURRENT_SEQ = 0xFFFF           # MISSION_CURRENT.seq of a restored mission without a current waypoint
 
 
 # CONTROLLER_DATA.fault_flags: the thesis' primary nodeErrors bits where a trigger has one, SeaSlug
@@ -156,6 +163,7 @@ class Datalogger:
         self._oldest_pending_t: float | None = None
         self._last_t = 0.0
         self._params: dict[str, float] = {}
+        self._setup = None
         self._fd: int | None = None
         self._directory = Path(directory).expanduser()
         self._epoch_s, self._prefix = epoch_s, prefix
@@ -227,7 +235,9 @@ class Datalogger:
         """Close the full file and continue in the next one (named for the log time it starts at)."""
         self.close()
         self._open(self._directory, self._epoch_s + self._last_t, self._prefix)
-        known = list(self._params.items())  # restated first, so the new file replays on its own
+        if self._setup is not None:
+            self._append(self._last_t, self._setup.pack(self._mav))
+        known = list(self._params.items())  # restated first: each file says what it ran with
         for index, (name, value) in enumerate(known):
             msg = self._mav.param_value_encode(name.encode("ascii"), value, PARAM_TYPE_REAL32, len(known), index)
             self._append(self._last_t, msg.pack(self._mav))
@@ -293,6 +303,16 @@ class Datalogger:
             record = controller_data_from_snapshot(self._mav, record)
         self._append(t, record.pack(self._mav))
 
+    def record_setup(self, system_id: int, component_id: int, profile: str, telemetry: str) -> None:
+        """LOG_SETUP: how the MAVLink services were built (restated at the top of every file)."""
+        self._setup = self._mav.log_setup_encode(system_id, component_id, profile.encode("ascii"),
+                                                 telemetry.encode("ascii"))
+        self._append(self._last_t, self._setup.pack(self._mav))
+
+    def record_step(self, t: float) -> None:
+        """CONTROL_STEP: the step at t ran on the inputs recorded since the previous step."""
+        self._append(t, self._mav.control_step_encode(t).pack(self._mav))
+
     def record_can(self, t: float, frames: Iterable[can.Message]) -> None:
         """The CAN frames handed to the core on the tick at t, in order."""
         for frame in frames:
@@ -325,6 +345,19 @@ class Datalogger:
             return
         packet = traffic.get_msgbuf()
         self._append(t, bytes(packet) if packet else traffic.pack(self._mav))
+
+    def record_restored_mission(self, t: float, items: Sequence[MissionItem], current: int) -> None:
+        """The mission restored from storage before the first step: MISSION_COUNT, a MISSION_ITEM_INT
+        per item and MISSION_CURRENT with the restored current waypoint, all from the logger."""
+        self._append(t, self._mav.mission_count_encode(0, 0, len(items), 0).pack(self._mav))
+        for item in items:
+            scale = int_scale(item.frame)
+            msg = self._mav.mission_item_int_encode(
+                0, 0, item.seq, item.frame, item.command, int(item.current), int(item.autocontinue),
+                item.param1, item.param2, item.param3, item.param4, int(round(item.x * scale)),
+                int(round(item.y * scale)), item.z, 0)
+            self._append(t, msg.pack(self._mav))
+        self._append(t, self._mav.mission_current_encode(current if current >= 0 else NO_CURRENT_SEQ).pack(self._mav))
 
     def record_params(self, t: float, params: Mapping[str, float] | Sequence[tuple[str, float]]) -> None:
         """PARAM_VALUE for every parameter the first time, then only for those whose value changed."""

@@ -113,6 +113,25 @@ def _fsync_directory(folder: Path) -> None:
         os.close(fd)
 
 
+def restore_mission(core: VehicleCore, t: float, items: Sequence[MissionItem], current: int) -> list[str]:
+    """Put a stored mission and its current waypoint into `core` and leave the boat in Manual with
+    the actuators disabled, as every start does; what could not be restored, as sentences."""
+    problems = []
+    if items:
+        change = core.mission.replace(items)
+        if change.result is not MissionResult.ACCEPTED:
+            problems.append(f"stored mission refused ({change.reason}); starting with an empty mission")
+            items = ()
+    if items and current >= 0:
+        result = core.set_current_waypoint(t, current)
+        if not result.accepted:
+            problems.append(f"stored current waypoint {current} not restored: {result.reason}")
+    for mode_result in (core.request_mode(t, Mode.MANUAL), core.set_actuators_enabled(t, False)):
+        if not mode_result.accepted:
+            problems.append(f"safe start not reached: {mode_result.reason}")
+    return problems
+
+
 class MissionKeeper:
     """Keeps a core's mission and current waypoint in a `MissionFile`."""
 
@@ -120,24 +139,17 @@ class MissionKeeper:
         self.core = core
         self.storage = storage
         self._saved: tuple[tuple[MissionItem, ...], int] | None = None
+        self.restored: tuple[tuple[MissionItem, ...], int] | None = None
         self.save_failures = 0
 
     def restore(self, t: float) -> list[str]:
-        """Load the file into the core; the boat is left in Manual with the actuators disabled."""
+        """Load the file into the core; the boat is left in Manual with the actuators disabled.
+
+        `restored` keeps what was loaded (for the datalogger, so a replay restores the same)."""
         items, current, problems = self.storage.load()
-        if items:
-            change = self.core.mission.replace(items)
-            if change.result is not MissionResult.ACCEPTED:
-                problems.append(f"stored mission refused ({change.reason}); starting with an empty mission")
-                items, current = (), -1
-        if items and current >= 0:
-            result = self.core.set_current_waypoint(t, current)
-            if not result.accepted:
-                problems.append(f"stored current waypoint {current} not restored: {result.reason}")
-        for mode_result in (self.core.request_mode(t, Mode.MANUAL), self.core.set_actuators_enabled(t, False)):
-            if not mode_result.accepted:
-                problems.append(f"safe start not reached: {mode_result.reason}")
-        self._saved = (self.core.mission.items(), current if items else -1)
+        self.restored = (items, current)
+        problems += restore_mission(self.core, t, items, current)
+        self._saved = (self.core.mission.items(), current if self.core.mission.items() else -1)
         return problems
 
     def after_step(self, t: float) -> str:

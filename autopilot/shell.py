@@ -17,7 +17,7 @@ import can
 from autopilot.api import VehicleCore
 from autopilot.datalogger import Datalogger
 from autopilot.loop_timing import DeadlineSchedule, TimingStats
-from autopilot.recording import ShellRecorder, recorded_bus, recorded_link
+from autopilot.recording import RestoredMission, ServicesSetup, ShellRecorder, recorded_bus, recorded_link
 from seaslug.clock import Clock
 
 log = logging.getLogger("seaslug.autopilot")
@@ -151,7 +151,10 @@ async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None, clock: 
     if log_directory is not None:
         datalogger = Datalogger(log_directory, epoch_s=clock.unix(), system_id=vehicle["system_id"],
                                 max_file_bytes=int(cfg.section("log")["max_file_mb"] * 1024 * 1024))
-        recorder = ShellRecorder(datalogger, core)
+        setup = ServicesSetup(vehicle["system_id"], vehicle["component_id"], mavlink_cfg["profile"],
+                              mavlink_cfg["telemetry"])
+        restored = RestoredMission(*keeper.restored) if keeper is not None else None
+        recorder = ShellRecorder(datalogger, core, setup, restored)
         bus, link_port = recorded_bus(bus, recorder), recorded_link(link, recorder)
         log.info("datalogger: %s", datalogger.status().path or datalogger.status().error)
     else:

@@ -26,13 +26,14 @@ def run(args: argparse.Namespace) -> int:
     summary = result.summary()
     changed = ", ".join(f"{k}={v:g}" for k, v in result.overrides.items()) or "none"
     print(f"replayed {summary['ticks']} control ticks of {args.log} (parameters changed: {changed})")
-    print(f"rudder command: identical on {100 * summary['rudder_identical_fraction']:.1f} % of ticks, "
+    print(f"rudder command: identical on {100 * summary['rudder_identical_fraction']:.2f} % of ticks, "
           f"difference max {summary['rudder_diff_max_deg']:.3f} deg, rms {summary['rudder_diff_rms_deg']:.3f} deg")
-    print(f"throttle command: difference max {summary['throttle_diff_max']:.3f}")
+    print(f"throttle command: identical on {100 * summary['throttle_identical_fraction']:.2f} % of ticks, "
+          f"difference max {summary['throttle_diff_max']:.3f}")
     for line in result.refusals:
         print(f"refused on replay: {line}")
     for line in result.warnings:
-        print(f"core warning on replay (open loop): {line}")
+        print(f"warning on replay (open loop): {line}")
     plot_path = args.plot if args.plot is not None else args.log.with_suffix(".replay.png")
     try:
         print(f"wrote {plot_replay(result, plot_path)}")

@@ -1,35 +1,39 @@
-"""Replay (thesis §3.3.1): a recorded tlog fed back through a fresh control core, open loop.
+"""Replay (thesis §3.3.1): a recorded tlog run back through a fresh control core and MAVLink services.
 
-Per recorded control tick (ended by its CONTROLLER_DATA) the core gets the CAN frames it received then
-(CAN_FRAME records) and the ground-station calls made before it (`core_driver.JournalPlayer`); its
-new rudder and throttle commands are compared with the recorded ones. With the recorded parameters a
-lockstep log reproduces the rudder commands exactly; `overrides` show what a parameter change does.
-
-Tick times: a log whose ticks sit on the 10 ms grid (lockstep) is replayed at exactly `k * 0.01`,
-as it was run; other logs (real time) at the recorded microsecond times.
+What the datalogger writes (`autopilot.datalogger`): LOG_SETUP, the parameter table and any mission
+restored from storage, then per control step its inputs (MAVLink messages handed to the services,
+CAN frames handed to the core), CONTROL_STEP with the exact step time, what the step sent and its
+CONTROLLER_DATA. Replay builds the core with the recorded parameters (and `overrides`), restores the
+same mission, builds `MavlinkServices` as LOG_SETUP says, and steps them as the shell did: the
+recorded messages through `services.handle`, the frames through `core.step`, then `services.tick`,
+all at the recorded step time. The one command interpreter of the live autopilot thus interprets
+the recorded ground-station traffic again (mode changes, arming, MANUAL_CONTROL, missions,
+parameters); a PARAM_SET of an overridden parameter is not repeated. The new rudder and throttle
+commands are compared with the recorded ones. Open loop: the recorded sensor frames are fed back
+whatever the new commands are.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Mapping
+from typing import Mapping
 
 import can
 import numpy as np
 
 import mavlink_dialect
-from autopilot.api import Mode, VehicleCore
-from evaluation.core_driver import JournalPlayer
-from autopilot.datalogger import CAN_EXTENDED_FLAG
-from evaluation.runner import PERIOD_S
+from autopilot.api import MissionItem, Mode
+from autopilot.datalogger import CAN_EXTENDED_FLAG, LOGGER_COMPONENT_ID, NO_CURRENT_SEQ
+from mavlink_dialect.frames import from_int
 
-GRID_TOLERANCE_S = 2e-6
 WARNING_SEVERITY = 4  # MAV_SEVERITY_WARNING and worse
+MAV_RESULT_ACCEPTED = 0
+MAV_MISSION_ACCEPTED = 0
 
 
 class ReplayError(ValueError):
-    """The log cannot be replayed (unreadable, no control ticks, parameter refused)."""
+    """The log cannot be replayed (unreadable, no control steps, parameter refused)."""
 
 
 @dataclass(frozen=True)
@@ -40,8 +44,8 @@ class ReplayResult:
     recorded_throttle: np.ndarray
     replayed_throttle: np.ndarray
     overrides: dict[str, float]
-    refusals: list[str]              # journalled calls the fresh core refused
-    warnings: list[str]              # the fresh core's warning events (e.g. a fault open loop)
+    refusals: list[str]              # recorded requests the replayed services refused
+    warnings: list[str]              # the replayed autopilot's warning texts (e.g. a fault open loop)
 
     @property
     def rudder_difference(self) -> np.ndarray:
@@ -49,17 +53,21 @@ class ReplayResult:
 
     def summary(self) -> dict[str, float | int]:
         diff = self.rudder_difference
-        same = (self.replayed_rudder == self.recorded_rudder) | (np.isnan(self.replayed_rudder)
-                                                                 & np.isnan(self.recorded_rudder))
         finite = diff[np.isfinite(diff)]
+        throttle = np.abs(self.replayed_throttle - self.recorded_throttle)
         return {
             "ticks": int(self.t.size),
-            "rudder_identical_fraction": float(same.mean()) if same.size else math.nan,
+            "rudder_identical_fraction": _identical_fraction(self.replayed_rudder, self.recorded_rudder),
             "rudder_diff_max_deg": float(np.degrees(np.abs(finite).max())) if finite.size else 0.0,
             "rudder_diff_rms_deg": float(np.degrees(np.sqrt(np.mean(finite ** 2)))) if finite.size else 0.0,
-            "throttle_diff_max": float(np.nanmax(np.abs(self.replayed_throttle - self.recorded_throttle)))
-            if self.t.size else 0.0,
+            "throttle_identical_fraction": _identical_fraction(self.replayed_throttle, self.recorded_throttle),
+            "throttle_diff_max": float(np.nanmax(throttle)) if np.isfinite(throttle).any() else 0.0,
         }
+
+
+def _identical_fraction(replayed: np.ndarray, recorded: np.ndarray) -> float:
+    same = (replayed == recorded) | (np.isnan(replayed) & np.isnan(recorded))
+    return float(same.mean()) if same.size else math.nan
 
 
 def frame_from_record(msg) -> can.Message:
@@ -72,72 +80,149 @@ def _f32(value: float) -> float:
     return float(np.float32(value))
 
 
-def replay(path: str | Path, overrides: Mapping[str, float] | None = None,
-           make_core: Callable[[], VehicleCore] | None = None) -> ReplayResult:
-    """Feed the log at `path` through a fresh core with `overrides` applied to its parameters."""
-    if make_core is None:
-        from autopilot.core import AutopilotCore as make_core
-    overrides = dict(overrides or {})
-    core = make_core()
-    for name, value in overrides.items():
-        result = core.params.set(name, value, Mode.MANUAL)
-        if not result.accepted:
-            raise ReplayError(f"parameter {name}={value} refused: {result.reason}")
-    player = JournalPlayer(core, skip_params=frozenset(overrides))
+def _text(value) -> str:
+    return (value.decode("utf-8", errors="replace") if isinstance(value, (bytes, bytearray)) else str(value)).rstrip("\0")
 
+
+class _Start:
+    """What a log says about the autopilot before its first step."""
+
+    def __init__(self) -> None:
+        self.setup = None
+        self.params: dict[str, float] = {}
+        self.mission_count: int | None = None   # a restored mission was recorded (maybe empty)
+        self.mission: list[MissionItem] = []
+        self.mission_current = -1
+
+    def take(self, msg) -> None:
+        kind = msg.get_type()
+        if kind == "LOG_SETUP" and self.setup is None:
+            self.setup = msg
+        elif kind == "PARAM_VALUE":
+            self.params[_text(msg.param_id)] = msg.param_value
+        elif kind == "MISSION_COUNT":
+            self.mission_count, self.mission = msg.count, []
+        elif kind == "MISSION_ITEM_INT":
+            self.mission.append(MissionItem(
+                seq=msg.seq, frame=msg.frame, command=msg.command, x=from_int(msg.x, msg.frame),
+                y=from_int(msg.y, msg.frame), z=msg.z, param1=msg.param1, param2=msg.param2,
+                param3=msg.param3, param4=msg.param4, current=bool(msg.current), autocontinue=bool(msg.autocontinue)))
+        elif kind == "MISSION_CURRENT":
+            self.mission_current = -1 if msg.seq == NO_CURRENT_SEQ else msg.seq
+
+
+class _Replayer:
+    """The autopilot rebuilt from a log's start, stepped as the shell stepped it."""
+
+    def __init__(self, start: _Start, overrides: Mapping[str, float]) -> None:
+        from autopilot.core import AutopilotCore
+        from autopilot.mavlink import MavlinkServices
+        from autopilot.params import ParameterStore
+        from autopilot.persistence import restore_mission
+
+        params = ParameterStore()
+        for name, value in start.params.items():
+            # PARAM_VALUE carries float32: a value equal to the default in float32 is the default
+            if params.index(name) is None or name in overrides or _f32(params.get(name)) == value:
+                continue
+            result = params.set(name, value, Mode.MANUAL)
+            if not result.accepted:
+                raise ReplayError(f"recorded parameter {name}={value:g} refused: {result.reason}")
+        for name, value in overrides.items():
+            result = params.set(name, value, Mode.MANUAL)
+            if not result.accepted:
+                raise ReplayError(f"parameter {name}={value:g} refused: {result.reason}")
+        self.core = AutopilotCore(params)
+        self.overrides = dict(overrides)
+        self.refusals: list[str] = []
+        self.warnings: list[str] = []
+        if start.mission_count is not None:
+            for problem in restore_mission(self.core, 0.0, start.mission, start.mission_current):
+                self.warnings.append(f"t=0.00 {problem}")
+        setup = start.setup
+        self.services = MavlinkServices(self.core, system_id=setup.system_id, component_id=setup.component_id,
+                                        profile=_text(setup.profile), telemetry=_text(setup.telemetry))
+
+    def step(self, t: float, received: list, frames: list[can.Message]) -> None:
+        for msg in received:
+            if msg.get_type() == "PARAM_SET" and _text(msg.param_id) in self.overrides:
+                continue
+            self._note(t, self.services.handle(t, msg, ("replay", msg.get_srcSystem(), msg.get_srcComponent())))
+        self.core.step(t, frames)
+        self._note(t, self.services.tick(t))
+
+    def _note(self, t: float, outgoing) -> None:
+        for item in outgoing:
+            msg = item.msg
+            kind = msg.get_type()
+            if kind == "COMMAND_ACK" and msg.result != MAV_RESULT_ACCEPTED:
+                self.refusals.append(f"t={t:.2f} command {msg.command}: result {msg.result}")
+            elif kind == "MISSION_ACK" and msg.type != MAV_MISSION_ACCEPTED:
+                self.refusals.append(f"t={t:.2f} mission: result {msg.type}")
+            elif kind == "STATUSTEXT" and msg.severity <= WARNING_SEVERITY:
+                self.warnings.append(f"t={t:.2f} {_text(msg.text)}")
+
+
+def replay(path: str | Path, overrides: Mapping[str, float] | None = None) -> ReplayResult:
+    """Run the log at `path` through a fresh core and services with `overrides` applied to its parameters."""
+    overrides = dict(overrides or {})
     mavutil = mavlink_dialect.mavutil()
     try:
         conn = mavutil.mavlink_connection(str(path), dialect=mavlink_dialect.DIALECT_NAME)
     except OSError as exc:
         raise ReplayError(f"cannot read {path}: {exc.strerror or exc}") from None
-    pending: list = []          # messages since the last tick, in log order
-    epoch_s: float | None = None
+    start = _Start()
+    replayer: _Replayer | None = None
+    logger_id: tuple[int, int] | None = None
+    received: list = []          # the next step's MAVLink inputs
+    frames: list[can.Message] = []
+    stepped = False              # between a CONTROL_STEP and its CONTROLLER_DATA: messages are outputs
+    t = 0.0
     times, rec_rudder, new_rudder, rec_throttle, new_throttle = [], [], [], [], []
-    warnings: list[str] = []
+    ticks_without_step = 0
     try:
         while (msg := conn.recv_match()) is not None:
-            if msg.get_type() != "CONTROLLER_DATA":
-                pending.append(msg)
+            kind = msg.get_type()
+            if kind == "BAD_DATA":
                 continue
-            if epoch_s is None:
-                epoch_s = msg._timestamp - msg.time_boot_ms / 1000.0
-            t = _tick_time(msg._timestamp - epoch_s)
-            frames = []
-            for earlier in pending:
-                if earlier.get_type() == "CAN_FRAME":
-                    frames.append(frame_from_record(earlier))
-                else:
-                    player.feed(_tick_time(earlier._timestamp - epoch_s), earlier)
-            pending.clear()
-            core.step(t, frames)
-            warnings.extend(f"t={e.t:.2f} {e.text}" for e in core.drain_events() if e.severity <= WARNING_SEVERITY)
-            snap = core.snapshot()
-            times.append(t)
-            rec_rudder.append(msg.commanded_rudder_angle)
-            new_rudder.append(_f32(snap.rudder_command_rad))
-            rec_throttle.append(msg.commanded_throttle)
-            new_throttle.append(_f32(snap.throttle_command))
+            source = (msg.get_srcSystem(), msg.get_srcComponent())
+            if kind == "LOG_SETUP" and logger_id is None and source[1] == LOGGER_COMPONENT_ID:
+                logger_id = source
+            if source != logger_id:
+                if not stepped:
+                    received.append(msg)
+                continue
+            if kind == "CAN_FRAME":
+                frames.append(frame_from_record(msg))
+            elif kind == "CONTROL_STEP":
+                if replayer is None:
+                    replayer = _Replayer(start, overrides)
+                t = msg.time_s
+                replayer.step(t, received, frames)
+                received, frames, stepped = [], [], True
+            elif kind == "CONTROLLER_DATA":
+                if replayer is None or not stepped:
+                    ticks_without_step += 1
+                    continue
+                snap = replayer.core.snapshot()
+                times.append(t)
+                rec_rudder.append(msg.commanded_rudder_angle)
+                new_rudder.append(_f32(snap.rudder_command_rad))
+                rec_throttle.append(msg.commanded_throttle)
+                new_throttle.append(_f32(snap.throttle_command))
+                stepped = False
+            elif replayer is None:
+                start.take(msg)
     finally:
         conn.close()
-    if not times:
+    if not times and not ticks_without_step:
         raise ReplayError(f"{path} holds no CONTROLLER_DATA control ticks")
-    refusals = [f"t={t:.2f} {what}: {getattr(result, 'reason', '') or getattr(result, 'result', '')}"
-                for t, what, result in player.results if not _accepted(result)]
+    if not times:
+        raise ReplayError(f"{path} has no LOG_SETUP and CONTROL_STEP records, which a replay needs: "
+                          f"it was written by an older datalogger")
     return ReplayResult(np.asarray(times), np.asarray(rec_rudder), np.asarray(new_rudder),
-                        np.asarray(rec_throttle), np.asarray(new_throttle), overrides, refusals, warnings)
-
-
-def _accepted(result) -> bool:
-    if hasattr(result, "accepted"):
-        return bool(result.accepted)
-    return result.result.value == "MAV_MISSION_ACCEPTED"
-
-
-def _tick_time(t_log: float) -> float:
-    """`k * PERIOD_S` when the time sits on the control grid (as lockstep ran it), else as logged."""
-    k = round(t_log / PERIOD_S)
-    on_grid = k * PERIOD_S
-    return on_grid if abs(t_log - on_grid) < GRID_TOLERANCE_S else t_log
+                        np.asarray(rec_throttle), np.asarray(new_throttle), overrides,
+                        replayer.refusals, replayer.warnings)
 
 
 def plot_replay(result: ReplayResult, path: Path) -> Path:

@@ -180,6 +180,7 @@ def _fly(plant, core, driver, logger, name, conditions, waypoints_ne, horizon, p
         t = lock.step()
         if logger is not None:
             logger.record_can(t, lock.last_sensor_frames)
+            logger.record_step(t)
             logger.record_tick(t, core.snapshot())
         return t
 

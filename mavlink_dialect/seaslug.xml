@@ -269,5 +269,17 @@
       <field type="uint16_t" name="param_count">Total number of onboard parameters</field>
       <field type="uint16_t" name="param_index">Index of this onboard parameter</field>
     </message>
+    <!-- 4218x: datalogger records for replay -->
+    <message id="42183" name="LOG_SETUP">
+      <description>Datalogger record at the start of every log: how the autopilot's MAVLink services were set up, so that a replay builds the same ones.</description>
+      <field type="uint8_t" name="system_id">MAVLink system id of the autopilot.</field>
+      <field type="uint8_t" name="component_id">MAVLink component id of the autopilot.</field>
+      <field type="char[16]" name="profile">Identity profile the autopilot presented: rover or generic.</field>
+      <field type="char[16]" name="telemetry">Telemetry stream set: radio, satellite or full.</field>
+    </message>
+    <message id="42184" name="CONTROL_STEP">
+      <description>Datalogger record, one per control step: the step's inputs (MAVLink messages handed to the services, CAN_FRAMEs handed to the core) precede it, what the step sent and its CONTROLLER_DATA follow it.</description>
+      <field type="double" name="time_s" units="s">Step time, seconds since the autopilot started, exactly as the shell passed it to the core and the services.</field>
+    </message>
   </messages>
 </mavlink>

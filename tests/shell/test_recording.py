@@ -74,6 +74,7 @@ def test_the_shell_log_holds_every_tick_frame_message_and_parameter(tmp_path):
     assert counts["CONTROLLER_DATA"] >= 100             # one per step of the 100 Hz loop
     assert 0 < counts["CAN_FRAME"] <= frames_sent       # what reached the core over the bus
     assert counts["PARAM_VALUE"] == len(ParameterStore().specs())  # the whole table at start, no change after
+    assert counts["CONTROL_STEP"] == counts["CONTROLLER_DATA"] and counts["LOG_SETUP"] == 1
     assert counts["HEARTBEAT"] >= 1                     # the services' own traffic, sent over the link
 
 
@@ -89,4 +90,6 @@ def test_a_real_time_log_replays_at_its_recorded_times(tmp_path):
     off_grid = np.abs(result.t / 0.01 - np.round(result.t / 0.01)) > 1e-3
     assert off_grid.any()  # shell ticks are not on the 10 ms grid; replay keeps their own times
     assert result.refusals == []
+    summary = result.summary()
+    assert summary["rudder_identical_fraction"] == 1.0 and summary["throttle_identical_fraction"] == 1.0
 
