@@ -128,7 +128,8 @@ def test_replay_cli_reports_an_exact_reproduction_and_draws_the_plot(tmp_path, c
     plot = tmp_path / "replay.png"
     assert main(["replay", str(log), "--plot", str(plot)]) == 0
     out = capsys.readouterr().out
-    assert "identical on 100.0 % of ticks" in out and "max 0.000 deg" in out
+    assert "identical on 100.00 % of ticks" in out and "max 0.000 deg" in out
+    assert out.count("identical on 100.00 % of ticks") == 2  # rudder and throttle
     assert plot.read_bytes()[:4] == b"\x89PNG"
 
 
