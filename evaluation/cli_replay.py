@@ -31,7 +31,7 @@ def run(args: argparse.Namespace) -> int:
     print(f"throttle command: identical on {100 * summary['throttle_identical_fraction']:.2f} % of ticks, "
           f"difference max {summary['throttle_diff_max']:.3f}")
     for line in result.refusals:
-        print(f"refused on replay: {line}")
+        print(f"refused on replay, not in the recorded run: {line}")
     for line in result.warnings:
         print(f"warning on replay (open loop): {line}")
     plot_path = args.plot if args.plot is not None else args.log.with_suffix(".replay.png")

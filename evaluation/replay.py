@@ -9,11 +9,13 @@ recorded messages through `services.handle`, the frames through `core.step`, the
 all at the recorded step time. The one command interpreter of the live autopilot thus interprets
 the recorded ground-station traffic again (mode changes, arming, MANUAL_CONTROL, missions,
 parameters); a PARAM_SET of an overridden parameter is not repeated. The new rudder and throttle
-commands are compared with the recorded ones. Open loop: the recorded sensor frames are fed back
+commands are compared with the recorded ones, and a refusal (COMMAND_ACK, MISSION_ACK) the recorded
+step did not send is reported. Open loop: the recorded sensor frames are fed back
 whatever the new commands are.
 """
 from __future__ import annotations
 
+import collections
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -44,7 +46,7 @@ class ReplayResult:
     recorded_throttle: np.ndarray
     replayed_throttle: np.ndarray
     overrides: dict[str, float]
-    refusals: list[str]              # recorded requests the replayed services refused
+    refusals: list[str]              # requests the replayed services refused where the recorded run did not
     warnings: list[str]              # the replayed autopilot's warning texts (e.g. a fault open loop)
 
     @property
@@ -135,6 +137,7 @@ class _Replayer:
         self.core = AutopilotCore(params)
         self.overrides = dict(overrides)
         self.refusals: list[str] = []
+        self.step_refusals: list[tuple[tuple, str]] = []
         self.warnings: list[str] = []
         if start.mission_count is not None:
             for problem in restore_mission(self.core, 0.0, start.mission, start.mission_current):
@@ -154,13 +157,31 @@ class _Replayer:
     def _note(self, t: float, outgoing) -> None:
         for item in outgoing:
             msg = item.msg
-            kind = msg.get_type()
-            if kind == "COMMAND_ACK" and msg.result != MAV_RESULT_ACCEPTED:
-                self.refusals.append(f"t={t:.2f} command {msg.command}: result {msg.result}")
-            elif kind == "MISSION_ACK" and msg.type != MAV_MISSION_ACCEPTED:
-                self.refusals.append(f"t={t:.2f} mission: result {msg.type}")
-            elif kind == "STATUSTEXT" and msg.severity <= WARNING_SEVERITY:
+            key = refusal_key(msg)
+            if key is not None:
+                self.step_refusals.append((key, f"t={t:.2f} {key[0]} {key[1]}: result {key[2]}"))
+            elif msg.get_type() == "STATUSTEXT" and msg.severity <= WARNING_SEVERITY:
                 self.warnings.append(f"t={t:.2f} {_text(msg.text)}")
+
+    def end_step(self, recorded_refusals: list[tuple]) -> None:
+        """Keep the refusals of this step that the recorded run did not send as well."""
+        recorded = collections.Counter(recorded_refusals)
+        for key, text in self.step_refusals:
+            if recorded[key] > 0:
+                recorded[key] -= 1
+            else:
+                self.refusals.append(text)
+        self.step_refusals = []
+
+
+def refusal_key(msg) -> tuple | None:
+    """("COMMAND_ACK", command, result) or ("MISSION_ACK", mission_type, type) for a refusal, else None."""
+    kind = msg.get_type()
+    if kind == "COMMAND_ACK" and msg.result != MAV_RESULT_ACCEPTED:
+        return kind, msg.command, msg.result
+    if kind == "MISSION_ACK" and msg.type != MAV_MISSION_ACCEPTED:
+        return kind, msg.mission_type, msg.type
+    return None
 
 
 def replay(path: str | Path, overrides: Mapping[str, float] | None = None) -> ReplayResult:
@@ -176,6 +197,7 @@ def replay(path: str | Path, overrides: Mapping[str, float] | None = None) -> Re
     logger_id: tuple[int, int] | None = None
     received: list = []          # the next step's MAVLink inputs
     frames: list[can.Message] = []
+    recorded_refusals: list[tuple] = []  # what the recorded step refused (its COMMAND_ACK / MISSION_ACK)
     stepped = False              # between a CONTROL_STEP and its CONTROLLER_DATA: messages are outputs
     t = 0.0
     times, rec_rudder, new_rudder, rec_throttle, new_throttle = [], [], [], [], []
@@ -188,9 +210,11 @@ def replay(path: str | Path, overrides: Mapping[str, float] | None = None) -> Re
             source = (msg.get_srcSystem(), msg.get_srcComponent())
             if kind == "LOG_SETUP" and logger_id is None and source[1] == LOGGER_COMPONENT_ID:
                 logger_id = source
-            if source != logger_id:
+            if source != logger_id and not (logger_id is None and source[1] == LOGGER_COMPONENT_ID):
                 if not stepped:
                     received.append(msg)
+                elif (key := refusal_key(msg)) is not None:
+                    recorded_refusals.append(key)
                 continue
             if kind == "CAN_FRAME":
                 frames.append(frame_from_record(msg))
@@ -210,7 +234,8 @@ def replay(path: str | Path, overrides: Mapping[str, float] | None = None) -> Re
                 new_rudder.append(_f32(snap.rudder_command_rad))
                 rec_throttle.append(msg.commanded_throttle)
                 new_throttle.append(_f32(snap.throttle_command))
-                stepped = False
+                replayer.end_step(recorded_refusals)
+                recorded_refusals, stepped = [], False
             elif replayer is None:
                 start.take(msg)
     finally:

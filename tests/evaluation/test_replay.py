@@ -41,3 +41,16 @@ def test_a_file_without_control_ticks_is_refused(tmp_path):
     garbage.write_bytes(b"\x00" * 64 + b"not a tlog at all")
     with pytest.raises(ReplayError, match="no CONTROLLER_DATA"):
         replay(garbage)
+
+
+def test_a_log_without_step_records_is_refused_with_the_reason(tmp_path):
+    from autopilot.core import AutopilotCore
+    from autopilot.datalogger import Datalogger
+
+    with Datalogger(tmp_path, epoch_s=1_700_000_000.0, fsync=False) as logger:
+        core = AutopilotCore()
+        for k in range(5):
+            core.step(k * 0.01, [])
+            logger.record_tick(k * 0.01, core.snapshot())  # ticks only, as an older datalogger wrote them
+    with pytest.raises(ReplayError, match="no LOG_SETUP and CONTROL_STEP records"):
+        replay(logger.path)

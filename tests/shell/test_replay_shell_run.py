@@ -96,7 +96,8 @@ def _fly_and_record(directory) -> Datalogger:
                            after_step=recorder.after_step)
     jitter = random.Random(7)
     to_plant: list[can.Message] = []
-    events = {2.0: lambda: gcs.command(400, 1),                                        # arm
+    events = {1.0: lambda: gcs.command(300, 0),                     # MISSION_START while disarmed: refused
+              2.0: lambda: gcs.command(400, 1),                                        # arm
               14.0: lambda: gcs.send(gcs.mav.param_set_encode(1, 1, b"L2_TSTAR", 10.0, 9)),
               15.0: lambda: gcs.upload((start.lat, start.lon), items),
               16.0: lambda: gcs.command(176, CUSTOM_MODE_ENABLED, ROVER_HOLD),            # DO_SET_MODE hold
@@ -137,7 +138,7 @@ def test_a_shell_run_with_mode_changes_joystick_and_mission_replays_bit_for_bit(
     assert summary["ticks"] == 4500
     assert summary["rudder_identical_fraction"] == 1.0, summary
     assert summary["throttle_identical_fraction"] == 1.0, summary
-    assert result.refusals == []
+    assert result.refusals == []  # the start refused while disarmed was refused in the recorded run too
     # not vacuous: the boat was driven by hand both ways, then steered itself in Auto
     assert (result.recorded_rudder > 0.1).any() and (result.recorded_rudder < -0.1).any()
     assert np.nanmax(result.recorded_throttle) > 0.5
