@@ -121,7 +121,7 @@ def test_replay_of_a_real_time_sitl_run_reproduces_its_rudder_and_throttle_comma
         finally:
             gcs.conn.close()
         assert sitl.stop() == 0, sitl.log()
-    (tlog,) = (tmp_path / "logs").glob("*.tlog")
+    (tlog,) = (sitl.state_dir / "logs").glob("*.tlog")
     done = subprocess.run([sys.executable, "-m", "seaslug.cli", "replay", str(tlog), "--plot", str(tmp_path / "r.png")],
                           capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stdout + done.stderr
