@@ -235,6 +235,16 @@ class ActiveLeg:
     to_lon_deg: float
 
 
+class MissionState(enum.Enum):
+    """Where the stored mission stands (MAVLink MISSION_STATE)."""
+
+    NO_MISSION = "no mission"
+    NOT_STARTED = "not started"
+    ACTIVE = "active"          # in Auto following it (or returning home as its last item)
+    PAUSED = "paused"          # started, not finished, the boat doing something else
+    COMPLETE = "complete"      # its last item was reached
+
+
 @dataclass(frozen=True)
 class VehicleSnapshot:
     """What the core knows at time t; telemetry is built from this alone."""
@@ -294,6 +304,9 @@ class VehicleSnapshot:
     air_pressure_pa: float = math.nan
     air_humidity_pct: float = math.nan
     drive_throttle: float = math.nan         # -1..1 last ordered to the ACS300 by whoever drives it; NaN unknown
+    not_ready: str = ""                      # why the boat cannot navigate now, arming aside; "" ready
+    mission_state: MissionState = MissionState.NO_MISSION
+    mission_seq: int = -1                    # item the mission is at (the last one when complete); -1 none
 
 
 class VehicleCore(Protocol):

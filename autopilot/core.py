@@ -13,7 +13,7 @@ import can
 
 from autopilot.actuators import THROTTLE_FULL_SCALE, UNSENT, ActuatorOutput, rudder_calibration_frame
 from autopilot.api import (
-    ActiveLeg, BatteryState, CommandResult, Event, EventKind, MissionFrame, MissionItem, Mode, NodeReport,
+    ActiveLeg, BatteryState, CommandResult, Event, EventKind, MissionFrame, MissionItem, MissionState, Mode, NodeReport,
     ParameterTable, Refusal, RudderRaw, SubsystemHealth, TokimecGps, VehicleSnapshot,
 )
 from autopilot.estimation.extrapolation import PositionExtrapolator
@@ -27,7 +27,7 @@ from autopilot.guidance.rudder import rudder_command
 from autopilot.guidance.turns import (anticipated_switch_distance, capture_acceleration, heading_change,
                                       min_turn_radius, port_turn)
 from autopilot.guidance.speed import SpeedController
-from autopilot.health.faults import ANY_MODE_TRIGGERS, FaultMonitor, HealthLimits
+from autopilot.health.faults import ANY_MODE_TRIGGERS, GCS_SILENT, FaultMonitor, HealthLimits
 from autopilot.mission.sequencer import Action, ActionKind, MissionSequencer
 from autopilot.mission.store import (
     CMD_NAV_RETURN_TO_LAUNCH, CMD_NAV_WAYPOINT, DEFAULT_CAPACITY, GLOBAL_FRAMES, NO_CHANGE, SPEED_TYPE_GROUND,
@@ -50,8 +50,12 @@ CORNER_LOOKOUT_M = 40.0
 CORNER_MAX_OFFSET_M = 2.0
 CORNER_MAX_COURSE_OFFSET = math.radians(15.0)
 STATION_DRIFT_FACTOR = 2.0   # Guided keeps station within this many WP_SWITCH_DIST of its point
+_MISSION_UNDER_WAY = frozenset({MissionState.ACTIVE, MissionState.PAUSED, MissionState.COMPLETE})
 _OUTLIERS = frozenset({FixVerdict.SLEW, FixVerdict.ZERO, FixVerdict.OUT_OF_RANGE})
 SEVERITY_EMERGENCY, SEVERITY_CRITICAL, SEVERITY_WARNING, SEVERITY_NOTICE, SEVERITY_INFO = 0, 2, 4, 5, 6
+# GCS_LOSS_ACTION values (params.py)
+LINK_LOSS_CARRY_ON, LINK_LOSS_FAULT, LINK_LOSS_HOLD, LINK_LOSS_RETURN = 0, 1, 2, 3
+WAITING_FOR_GPS = "waiting for GPS"
 
 
 def item_number(seq: int) -> int:
@@ -86,6 +90,7 @@ class _Gains:
         self.mission_throttle = g("MIS_THROTTLE")
         self.spd_kp, self.spd_ki, self.spd_ff, self.spd_max = g("SPD_KP"), g("SPD_KI"), g("SPD_FF"), g("SPD_MAX")
         self.man_timeout = g("MAN_TIMEOUT")
+        self.gcs_loss_action = int(g("GCS_LOSS_ACTION"))
         self.limits = HealthLimits(
             sensor_timeout=g("SENSOR_TIMEOUT"), node_timeout=g("NODE_TIMEOUT"),
             gps_bad_timeout=g("GPS_BAD_TIMEOUT"), gcs_timeout=g("GCS_TIMEOUT"), stall_time=g("STALL_TIME"),
@@ -121,7 +126,7 @@ class AutopilotCore:
         # estimation
         self.frame: LocalFrame | None = None
         self.fix_lat = self.fix_lon = math.nan
-        self.last_fix_t = 0.0           # counts "GPS bad" from boot until the first fix
+        self.last_fix_t: float | None = None   # None: no fix yet, the boat is waiting for GPS
         self.north = self.east = math.nan
         self.v_north = self.v_east = 0.0
         self.ground_speed = 0.0
@@ -131,7 +136,7 @@ class AutopilotCore:
         self.fixes_discarded = 0
         self.home: tuple[float, float] | None = None
         # inputs from the ground station
-        self.gcs_last_t = 0.0
+        self.gcs_last_t: float | None = None   # None: no ground station heard yet, none to lose
         self.manual_rudder = self.manual_throttle = 0.0
         self.manual_t = -math.inf
         self.estop_latched = False
@@ -162,6 +167,11 @@ class AutopilotCore:
         self.active_triggers: frozenset[str] = frozenset()
         self.fault_reasons: tuple[str, ...] = ()
         self.rc_override = False
+        # mission progress as reported: the item it is at, whether it is finished, for which upload
+        self.mission_seq = -1
+        self.mission_complete = False
+        self.mission_returning = False  # in Return because the mission's RTL item asked for it
+        self._progress_revision = -1
         self._pending: list[can.Message] = []
         self._yaw_rate_raw: float | None = None
         self._next_health_t = -math.inf
@@ -272,21 +282,48 @@ class AutopilotCore:
         triggers = self.faults.triggers(t, self.sensors, self._g.limits, self.last_fix_t, self.gcs_last_t,
                                         self.estop_latched, self.rudder_cmd if ours else None,
                                         self.throttle_cmd if ours else None)
+        link_loss_faults = self._g.gcs_loss_action == LINK_LOSS_FAULT
         if triggers != self.active_triggers:
             for name in sorted(triggers - self.active_triggers):
-                # critical only where it stops the boat; e.g. "gps bad" before the first fix in Manual is not
+                if name == GCS_SILENT and not link_loss_faults:
+                    self._link_lost(t)
+                    continue
+                # critical only where it stops the boat; e.g. "prop lost" in Manual is not
                 faults_now = self.mode.is_autopilot_mode or name in ANY_MODE_TRIGGERS
                 self._event(t, EventKind.FAULT_TRIGGERED, f"Fault trigger: {name}",
                             SEVERITY_CRITICAL if faults_now else SEVERITY_WARNING, trigger=name)
             for name in sorted(self.active_triggers - triggers):
-                self._event(t, EventKind.FAULT_CLEARED, f"Fault cleared: {name}", SEVERITY_NOTICE, trigger=name)
+                text = "Ground station heard again" if name == GCS_SILENT and not link_loss_faults \
+                    else f"Fault cleared: {name}"
+                self._event(t, EventKind.FAULT_CLEARED, text, SEVERITY_NOTICE, trigger=name)
             self.active_triggers = triggers
         if self.mode.mode is Mode.FAULT or not triggers:
             return
         causes = triggers if self.mode.is_autopilot_mode else triggers & ANY_MODE_TRIGGERS
+        if not link_loss_faults:
+            causes = causes - {GCS_SILENT}
         if causes:
             self.fault_reasons = tuple(sorted(causes))
             self._switch_mode(t, Mode.FAULT, f"Fault: {', '.join(self.fault_reasons)}", SEVERITY_EMERGENCY)
+
+    def _link_lost(self, t: float) -> None:
+        """GCS_LOSS_ACTION other than Fault: carry on, hold or return (ArduPilot Rover's GCS failsafe,
+        which also leaves a boat alone that is already holding or returning)."""
+        action = self._g.gcs_loss_action
+        lost = f"Ground station silent {self._g.limits.gcs_timeout:g} s"
+        if action == LINK_LOSS_CARRY_ON or self.mode.mode in (Mode.HOLD, Mode.RETURN, Mode.FAULT):
+            self._event(t, EventKind.FAULT_TRIGGERED, f"{lost}: carrying on in {self.mode.mode.value}",
+                        SEVERITY_WARNING, trigger=GCS_SILENT)
+            return
+        self._event(t, EventKind.FAULT_TRIGGERED, lost, SEVERITY_WARNING, trigger=GCS_SILENT)
+        if action == LINK_LOSS_RETURN:
+            going = self._switch_mode(t, Mode.RETURN, "Ground station lost: returning home", SEVERITY_WARNING)
+            if going.accepted:
+                return
+            self._switch_mode(t, Mode.HOLD, f"Ground station lost: cannot return ({going.reason}); holding",
+                              SEVERITY_WARNING)
+            return
+        self._switch_mode(t, Mode.HOLD, "Ground station lost: holding", SEVERITY_WARNING)
 
     def _change_rc_override(self, t: float, manual: bool) -> None:
         self.rc_override = manual
@@ -306,17 +343,30 @@ class AutopilotCore:
     def measured_rudder(self) -> float:
         return self.sensors.rudder_angle_rad
 
-    def auto_readiness(self, t: float, require_armed: bool = True) -> str:
+    def readiness(self, t: float) -> str:
+        """Why the boat cannot navigate now, arming aside ("" when it can): what a ground station
+        shows as not ready and what an Auto refusal says."""
+        reasons = []
         missing = self.faults.core_missing(self.sensors, t, self._g.limits.sensor_timeout)
+        if self.last_fix_t is None:
+            reasons.append(WAITING_FOR_GPS)
+            missing = [name for name in missing if name != "gps"]
         if missing:
-            return f"core subsystems not ready: {', '.join(missing)}"
-        if not self.position_fix:
-            return "no GPS position fix yet"
-        if self.active_triggers:
-            return f"fault triggers active: {', '.join(sorted(self.active_triggers))}"
-        if require_armed and not self.armed:
-            return "actuators are disabled (disarmed)"
-        return ""
+            reasons.append(f"core subsystems not ready: {', '.join(missing)}")
+        if self.last_fix_t is not None and not self.position_fix and "gps" not in missing:
+            reasons.append("no GPS position fix")
+        blocking = self.active_triggers
+        if self._g.gcs_loss_action != LINK_LOSS_FAULT:
+            blocking = blocking - {GCS_SILENT}
+        if blocking:
+            reasons.append(f"fault triggers active: {', '.join(sorted(blocking))}")
+        return "; ".join(reasons)
+
+    def auto_readiness(self, t: float, require_armed: bool = True) -> str:
+        reason = self.readiness(t)
+        if not reason and require_armed and not self.armed:
+            reason = "actuators are disabled (disarmed)"
+        return reason
 
     def begin_mission(self, t: float) -> str:
         interrupted, self.mission_interrupted = self.mission_interrupted, False
@@ -409,6 +459,10 @@ class AutopilotCore:
         wp0_n, wp0_e, home_n, home_e = self.return_leg
         if math.hypot(home_n - wp0_n, home_e - wp0_e) < self._g.switch_dist or \
                 math.hypot(home_n - self.north, home_e - self.east) <= self._g.switch_dist:
+            if self.mission_returning:
+                self.mission_complete = True
+                self._event(t, EventKind.MISSION_COMPLETE, "Mission complete: home reached", SEVERITY_INFO,
+                            loop=False)
             self._switch_mode(t, Mode.HOLD, "Home reached; holding", SEVERITY_NOTICE)
             return NEUTRAL
         return self._steer(wp0_n, wp0_e, home_n, home_e)
@@ -511,6 +565,8 @@ class AutopilotCore:
         self.speed_controller.reset()
         self.capture_until = -math.inf
         self.corner = None
+        self.mission_complete = self.mission_returning = False
+        self._progress_revision = self.mission.revision
         actions = self.sequencer.start(items, points, (self.north, self.east), first_seq, self._g.loop,
                                        self._g.init_point)
         self.sequence_revision = self.mission.revision
@@ -520,6 +576,8 @@ class AutopilotCore:
 
     def _apply_actions(self, t: float, actions: list[Action]) -> None:
         for action in actions:
+            if action.kind in (ActionKind.CURRENT, ActionKind.RETURN):
+                self.mission_seq = action.seq
             if action.kind is ActionKind.CURRENT:
                 self._event(t, EventKind.MISSION_CURRENT, f"Heading to waypoint {item_number(action.seq)}", SEVERITY_INFO,
                             seq=action.seq)
@@ -531,6 +589,7 @@ class AutopilotCore:
             elif action.kind is ActionKind.RETURN:
                 going = self._switch_mode(t, Mode.RETURN, f"Mission item {item_number(action.seq)}: return to launch",
                                           SEVERITY_NOTICE)
+                self.mission_returning = going.accepted
                 if not going.accepted:
                     self._switch_mode(t, Mode.HOLD, f"Mission item {item_number(action.seq)}: cannot return "
                                       f"({going.reason}); holding", SEVERITY_WARNING)
@@ -539,6 +598,7 @@ class AutopilotCore:
                     self._event(t, EventKind.MISSION_COMPLETE, "Mission complete; starting over", SEVERITY_INFO,
                                 loop=True)
                 else:
+                    self.mission_complete = True
                     self._event(t, EventKind.MISSION_COMPLETE, "Mission complete; holding", SEVERITY_INFO, loop=False)
                     self._switch_mode(t, Mode.HOLD, "Mission complete", SEVERITY_INFO)
 
@@ -569,6 +629,8 @@ class AutopilotCore:
             self.mission_interrupted = self.sequencer.active
         if old.mode is Mode.GUIDED and mode is not Mode.GUIDED:
             self.goto_target = None
+        if old.mode is Mode.RETURN:
+            self.mission_returning = False
         if old.is_autopilot_mode and not new.is_autopilot_mode:
             self.aim = (math.nan, math.nan)
             self.steer_leg = None
@@ -744,6 +806,7 @@ class AutopilotCore:
             lat, lon = self.frame.to_global(self.north, self.east)
         else:
             lat = lon = math.nan
+        mission_state = self._mission_state()
         fix_type = 3 if s.gnss_mode == GNSS_MODE_3D else 2 if s.gnss_mode == GNSS_MODE_2D else 0
         rates = (s.rate_x, s.rate_y, s.rate_z)
         batteries = (BatteryState("actuators", s.battery_v, s.battery_a,
@@ -778,8 +841,22 @@ class AutopilotCore:
                                    s.tok_mag_bearing, s.tok_status) if s.tok_gps_t != NEVER else None,
             solar_voltage_v=s.solar_v, solar_current_a=s.solar_a, air_temp_c=s.air_temp_c,
             air_pressure_pa=s.air_pressure_pa, air_humidity_pct=s.air_humidity_ratio * 100.0,
-            drive_throttle=self._drive_throttle(),
+            drive_throttle=self._drive_throttle(), not_ready=self.readiness(t),
+            mission_state=mission_state,
+            mission_seq=self.mission_seq if mission_state in _MISSION_UNDER_WAY else self.next_start_seq or 0,
         )
+
+    def _mission_state(self) -> MissionState:
+        if not self.mission.items():
+            return MissionState.NO_MISSION
+        if self._progress_revision != self.mission.revision:
+            return MissionState.NOT_STARTED   # this upload never ran
+        if self.mission_complete:
+            return MissionState.COMPLETE
+        following = self.mode.mode is Mode.AUTO and self.sequencer.active
+        if following or self.mission_returning:
+            return MissionState.ACTIVE
+        return MissionState.PAUSED
 
     def _active_leg(self) -> ActiveLeg | None:
         if self.steer_leg is None or self.frame is None:

@@ -91,10 +91,18 @@ PARAMETERS: tuple[ParamSpec, ...] = (
     ParamSpec("SPD_MAX", 2.0, 0.1, 5.0, "m/s", "Largest speed setpoint accepted."),
     # --- health and faults (thesis §2.7, firmware_facts §3.3) ---
     ParamSpec("GCS_TIMEOUT", 30.0, 1.0, 3600.0, "s",
-              "Ground-station silence that puts the boat in Fault (firmware GCS_DISCONNECTION_TIME)."),
+              "Ground-station silence, counted from the last ground-station HEARTBEAT, after which the "
+              "link counts as lost and GCS_LOSS_ACTION is taken (firmware GCS_DISCONNECTION_TIME). A boat "
+              "that never heard a ground station has no link to lose."),
+    ParamSpec("GCS_LOSS_ACTION", 0, 0, 3, "",
+              "What the boat does when the ground station falls silent for GCS_TIMEOUT: 0 = carry on "
+              "(warn; a mission keeps running, as with ArduPilot Rover's default FS_GCS_ENABLE 0), 1 = Fault "
+              "and stop while navigating (the 2015 firmware, thesis §2.7), 2 = Hold (Rover FS_ACTION 2), "
+              "3 = Return home, or Hold without a home (Rover FS_ACTION 1). 2 and 3 act in Manual and Auto; "
+              "a boat already holding or returning carries on.", integer=True, locked_in_auto=False),
     ParamSpec("GPS_BAD_TIMEOUT", 10.0, 0.5, 600.0, "s",
-              "GPS without a good fix this long puts the boat in Fault (firmware "
-              "GPS_DISCONNECTION_TIME)."),
+              "GPS without a good fix this long since the last one puts a navigating boat in Fault "
+              "(firmware GPS_DISCONNECTION_TIME); before the first fix the boat is waiting for GPS."),
     ParamSpec("SENSOR_TIMEOUT", 1.25, 0.1, 10.0, "s",
               "A sensor is disabled/inactive when no (valid) data arrived for this long "
               "(firmware SENSOR_TIMEOUT)."),

@@ -81,6 +81,7 @@ class Scenario:
     clear: Callable[["CampaignRun"], None] = lambda run: None   # removes the fault, before recovery
     radio: tuple[float, tuple[tuple[float, float], ...]] | None = None  # drop rate, stalls (start, s)
     known_bug: str = ""               # why the row does not hold yet (the test then expects it to fail)
+    params: tuple[tuple[str, float], ...] = ()   # parameters set (from the ground station) before the fault
 
 
 @dataclass
@@ -376,8 +377,20 @@ SCENARIOS: tuple[Scenario, ...] = (
              Expectation(FAULT, *DISABLED, ("Fault: emergency stop",), (0.0, 0.06))),
     Scenario("gcs_silent_29s", "ground station silent for 29 s", _silence(29.0),
              Expectation(Mode.AUTO, *NOMINAL, (), None, absent=("Fault",))),
-    Scenario("gcs_silent_31s", "ground station silent for 31 s", _silence(31.0),
-             Expectation(FAULT, *DISABLED, ("Fault: gcs silent",), (29.0, 30.1))),
+    Scenario("gcs_silent_31s", "ground station silent for 31 s (GCS_LOSS_ACTION 0, the default)", _silence(31.0),
+             Expectation(Mode.AUTO, *NOMINAL, ("Ground station silent 30 s: carrying on in auto",
+                                               "Ground station heard again"), (29.0, 30.1), absent=("Fault",))),
+    Scenario("gcs_silent_31s_fault", "ground station silent for 31 s (GCS_LOSS_ACTION 1, the 2015 firmware)",
+             _silence(31.0), Expectation(FAULT, *DISABLED, ("Fault: gcs silent",), (29.0, 30.1)),
+             params=(("GCS_LOSS_ACTION", 1),)),
+    Scenario("gcs_silent_31s_hold", "ground station silent for 31 s (GCS_LOSS_ACTION 2)", _silence(31.0),
+             Expectation(Mode.HOLD, Rudder.CENTRED, Propeller.STOPPED, ("Ground station lost: holding",),
+                         (29.0, 30.1), absent=("Fault",)),
+             params=(("GCS_LOSS_ACTION", 2),)),
+    Scenario("gcs_silent_31s_return", "ground station silent for 31 s (GCS_LOSS_ACTION 3)", _silence(31.0),
+             Expectation(Mode.RETURN, *NOMINAL, ("Ground station lost: returning home",), (29.0, 30.1),
+                         absent=("Fault",)),
+             params=(("GCS_LOSS_ACTION", 3),)),
     Scenario("rc_override", "RC transmitter takes over for 10 s, then releases", _rc_override,
              Expectation(Mode.AUTO, *NOMINAL, ("RC override", "RC released"), (0.0, 0.6), absent=("Fault",)),
              ),
@@ -416,6 +429,10 @@ def run_scenario(scenario: Scenario, seed: int = 1) -> Observation:
     if radio is not None:
         for start, duration in scenario.radio[1]:
             radio.stall(run.t + start, duration)
+    for name, value in scenario.params:
+        result = run.core.params.set(name, value, run.core.snapshot().mode)
+        if not result.accepted:
+            raise ValueError(f"scenario {scenario.name}: {result.reason}")
     run.run_for(INJECT_AT)
     run.fault_t = run.t
     seen = len(run.statustexts)

@@ -3,10 +3,14 @@
 Each trigger has a stable name (used in events and `VehicleSnapshot.fault_reasons`):
   "<subsystem> lost"  a core subsystem (imu, dst800, rudder, prop) that was enabled and active
                       no longer is (one never seen since boot raises nothing, as in the firmware)
-  "gps bad"           no accepted fix for GPS_BAD_TIMEOUT, whether the GPS is silent or talks without
-                      a fix (firmware GPS_DISCONNECTION_TIME): shorter gaps are dead-reckoned through
+  "gps bad"           no accepted fix for GPS_BAD_TIMEOUT since the last one, whether the GPS is silent
+                      or talks without a fix (firmware GPS_DISCONNECTION_TIME): shorter gaps are
+                      dead-reckoned through. Before the first fix the boat is "waiting for GPS" (a
+                      readiness reason, not a trigger): a GPS still starting up has lost nothing
   "emergency stop"    e-stop from the ground station or an RC/rudder node error bit
-  "gcs silent"        no ground-station heartbeat for GCS_TIMEOUT
+  "gcs silent"        no ground-station heartbeat for GCS_TIMEOUT since the last one; a boat that never
+                      heard a ground station (a scripted mission, a boat left alone) has none to lose,
+                      as in ArduPilot Rover. What the boat then does is GCS_LOSS_ACTION
   "rudder stalled"    rudder node reports its motor inoperable, or lags its order for STALL_TIME
   "prop stalled"      propeller below STALL_PROP_RPM with throttle > 0.2 for STALL_TIME
 
@@ -24,6 +28,7 @@ from canbus.nodes import NodeId, PrimaryError, RudderError
 from autopilot.sensing.sensor_state import SensorState
 
 CORE_SUBSYSTEMS = ("gps", "imu", "dst800", "rudder", "prop")
+GCS_SILENT = "gcs silent"
 STALL_THROTTLE = 0.2
 _RUDDER_NODE = int(NodeId.RUDDER)
 _MOTOR_INOPERABLE = int(RudderError.MOTOR_INOPERABLE)
@@ -69,18 +74,20 @@ class FaultMonitor:
             missing.append("rudder")
         return missing
 
-    def triggers(self, t: float, sensors: SensorState, limits: HealthLimits, last_fix_t: float,
-                 gcs_last_t: float, estop: bool, rudder_cmd: float | None, throttle_cmd: float | None) -> frozenset[str]:
+    def triggers(self, t: float, sensors: SensorState, limits: HealthLimits, last_fix_t: float | None,
+                 gcs_last_t: float | None, estop: bool, rudder_cmd: float | None,
+                 throttle_cmd: float | None) -> frozenset[str]:
+        """`last_fix_t` / `gcs_last_t`: when the last fix / ground-station heartbeat came, None if never."""
         missing = self.core_missing(sensors, t, limits.sensor_timeout)
         if len(self.ever_active) < len(CORE_SUBSYSTEMS):
             self.ever_active.update(name for name in CORE_SUBSYSTEMS if name not in missing)
         active = [_LOST[name] for name in missing if name in self.ever_active and name != "gps"]
-        if t - last_fix_t > limits.gps_bad_timeout:
+        if last_fix_t is not None and t - last_fix_t > limits.gps_bad_timeout:
             active.append("gps bad")
         if estop or sensors.estop_seen(t, limits.node_timeout):
             active.append("emergency stop")
-        if t - gcs_last_t > limits.gcs_timeout:
-            active.append("gcs silent")
+        if gcs_last_t is not None and t - gcs_last_t > limits.gcs_timeout:
+            active.append(GCS_SILENT)
         if self._rudder_stalled(t, sensors, limits, rudder_cmd):
             active.append("rudder stalled")
         if self._prop_stalled(t, sensors, limits, throttle_cmd):

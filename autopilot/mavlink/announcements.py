@@ -10,9 +10,12 @@ import math
 
 from autopilot.api import Event, EventKind, Mode, VehicleSnapshot
 
-from .context import SEVERITY_INFO, Outgoing, ServiceContext
+from .context import SEVERITY_INFO, SEVERITY_NOTICE, Outgoing, ServiceContext
 
 NAV_REPORT_PERIOD_S = 30.0
+# A readiness reason is announced once it has held this long, so the start-up moments when the
+# nodes are first heard do not each produce a message.
+READINESS_SETTLE_S = 3.0
 
 
 def nav_report_text(snap: VehicleSnapshot) -> str:
@@ -27,6 +30,8 @@ class AnnouncementService:
     def __init__(self, ctx: ServiceContext) -> None:
         self.ctx = ctx
         self._next_report: float | None = None
+        self._readiness = ("", -math.inf)     # the reason seen last and since when
+        self._announced_readiness = ""
 
     def on_event(self, t: float, event: Event, snap: VehicleSnapshot) -> list[Outgoing]:
         out: list[Outgoing] = []
@@ -44,14 +49,27 @@ class AnnouncementService:
         return out
 
     def tick(self, t: float, snap: VehicleSnapshot) -> list[Outgoing]:
+        out = [] if snap.mode in (Mode.AUTO, Mode.RETURN) else self._readiness_change(t, snap.not_ready)
         if snap.mode is not Mode.AUTO:
             self._next_report = None
-            return []
+            return out
         if self._next_report is None or t >= self._next_report:
             # First tick in Auto reports at once, then every 30 s.
             self._next_report = t + NAV_REPORT_PERIOD_S
-            return self.ctx.statustext(nav_report_text(snap), SEVERITY_INFO)
-        return []
+            out += self.ctx.statustext(nav_report_text(snap), SEVERITY_INFO)
+        return out
+
+    def _readiness_change(self, t: float, reason: str) -> list[Outgoing]:
+        """'Not ready for Auto: <reason>' when a reason settles, 'Ready for Auto' when the last one goes
+        (while not navigating: a boat in Auto reports its faults itself)."""
+        if reason != self._readiness[0]:
+            self._readiness = (reason, t)
+        if reason == self._announced_readiness or t - self._readiness[1] < READINESS_SETTLE_S:
+            return []
+        self._announced_readiness = reason
+        if reason:
+            return self.ctx.statustext(f"Not ready for Auto: {reason}", SEVERITY_NOTICE)
+        return self.ctx.statustext("Ready for Auto", SEVERITY_INFO)
 
 
 def mission_current_on_event(event: Event) -> bool:

@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 from typing import Any, Callable
 
-from autopilot.api import Mode, NodeReport, VehicleSnapshot
+from autopilot.api import MissionState, Mode, NodeReport, VehicleSnapshot
 from autopilot.health.faults import PRIMARY_ERROR_BITS
 from canbus.nodes import NodeId, PrimaryError, PrimaryStatus, RudderStatus
 from mavlink_dialect import modes, units
@@ -67,6 +67,12 @@ HL_FAILURE_FLAGS = (
     ("wso100", ("HL_FAILURE_FLAG_ABSOLUTE_PRESSURE",), False),
     ("rc", ("HL_FAILURE_FLAG_RC_RECEIVER",), False),
 )
+MISSION_STATES = {
+    MissionState.NO_MISSION: "MISSION_STATE_NO_MISSION", MissionState.NOT_STARTED: "MISSION_STATE_NOT_STARTED",
+    MissionState.ACTIVE: "MISSION_STATE_ACTIVE", MissionState.PAUSED: "MISSION_STATE_PAUSED",
+    MissionState.COMPLETE: "MISSION_STATE_COMPLETE",
+}
+MISSION_MODE_IN_MISSION, MISSION_MODE_SUSPENDED = 1, 2   # MISSION_CURRENT.mission_mode
 CONTROL_BITS = ("MAV_SYS_STATUS_SENSOR_YAW_POSITION", "MAV_SYS_STATUS_SENSOR_XY_POSITION_CONTROL")
 
 # message name -> Hz, per stream set. HEARTBEAT (1 Hz) comes from the identity service, which also
@@ -263,7 +269,9 @@ class TelemetryService:
         if snap.mode in (Mode.AUTO, Mode.RETURN, Mode.GUIDED):
             enabled |= control
         if snap.mode is not Mode.FAULT:
-            health |= control | m.MAV_SYS_STATUS_PREARM_CHECK
+            health |= control
+            if not snap.not_ready:   # e.g. "waiting for GPS": QGC shows the boat as not ready
+                health |= m.MAV_SYS_STATUS_PREARM_CHECK
         enabled |= m.MAV_SYS_STATUS_AHRS | m.MAV_SYS_STATUS_PREARM_CHECK
         if snap.position_fix:
             health |= m.MAV_SYS_STATUS_AHRS
@@ -322,19 +330,17 @@ class TelemetryService:
         return [self.mission_current(snap)]
 
     def mission_current(self, snap: VehicleSnapshot) -> Any:
+        """seq: the item the mission is at, the last one once it is complete (MAVSDK counts a mission
+        finished on COMPLETE; falling back to the first item read as starting over). In the rover
+        profile seq counts home as item 0, as ArduPilot's and QGC's do, while total leaves it out
+        (MISSION_CURRENT spec)."""
         m = self.ctx.mavlink
-        offset = self.ctx.profile.mission_seq_offset
+        mission_mode = MISSION_MODE_IN_MISSION if snap.mode is Mode.AUTO else MISSION_MODE_SUSPENDED
         if snap.mission_count == 0:
-            state = m.MISSION_STATE_NO_MISSION
-        elif snap.mode is Mode.AUTO:
-            state = m.MISSION_STATE_ACTIVE
-        elif snap.mission_current < 0:
-            state = m.MISSION_STATE_NOT_STARTED
-        else:
-            state = m.MISSION_STATE_PAUSED
-        seq = max(snap.mission_current, 0) + offset if snap.mission_count else 0
-        return self.ctx.mav.mission_current_encode(seq, snap.mission_count + offset, state,
-                                                   1 if snap.mode is Mode.AUTO else 0)
+            return self.ctx.mav.mission_current_encode(0, UINT16_UNKNOWN, m.MISSION_STATE_NO_MISSION, mission_mode)
+        state = getattr(m, MISSION_STATES[snap.mission_state])
+        seq = max(snap.mission_seq, 0) + self.ctx.profile.mission_seq_offset
+        return self.ctx.mav.mission_current_encode(seq, snap.mission_count, state, mission_mode)
 
     def _home_position(self, snap: VehicleSnapshot) -> list[Any]:
         if snap.home is None or not _valid_position(*snap.home):
@@ -399,7 +405,7 @@ class TelemetryService:
             round(min(abs(_finite(snap.throttle_command)), 1.0) * 100), fifths(snap.water_speed_mps),
             fifths(snap.speed_setpoint_mps), fifths(snap.ground_speed_mps), fifths(snap.wind_speed_mps),
             half_degrees(snap.wind_direction_rad), 0, 0, 0, 0, battery,
-            max(snap.mission_current, 0) + self.ctx.profile.mission_seq_offset if snap.mission_count else 0,
+            max(snap.mission_seq, 0) + self.ctx.profile.mission_seq_offset if snap.mission_count else 0,
             failures, 0, 0, 0)]
 
     def _main_power(self, snap: VehicleSnapshot) -> list[Any]:

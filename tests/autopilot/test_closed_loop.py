@@ -6,7 +6,10 @@ import math
 import pytest
 
 from autopilot.api import EventKind, MissionFrame, Mode
-from sim.config import EMULATED_NODES
+from autopilot.core import AutopilotCore
+from evaluation.lockstep import Lockstep
+from sim.config import EMULATED_NODES, PlantConfig
+from sim.plant import Plant
 from tests.autopilot.lockstep_setup import crosstrack_of, make
 
 
@@ -98,8 +101,9 @@ def test_fault_trigger_centres_rudder_and_stops_propeller(case):
     assert lockstep.core.request_mode(lockstep.t, Mode.AUTO).accepted is False
 
 
-def test_ground_station_silence_faults_after_30_s():
+def test_ground_station_silence_faults_after_30_s_with_the_2015_firmware_action():
     lockstep, plant = running_mission()
+    assert lockstep.set_param("GCS_LOSS_ACTION", 1).accepted
     lockstep.gcs_heartbeat_period = None
     last_heartbeat = lockstep.core.gcs_last_t
     assert lockstep.run_until_true(lambda: lockstep.core.snapshot().mode is Mode.FAULT, timeout=31.0)
@@ -107,6 +111,62 @@ def test_ground_station_silence_faults_after_30_s():
     assert lockstep.core.snapshot().fault_reasons == ("gcs silent",)
     lockstep.run_for(0.05)
     assert plant.truth.throttle == 0.0 and plant.truth.rudder_order_rad == 0.0
+
+
+def test_by_default_the_mission_carries_on_when_the_ground_station_falls_silent():
+    lockstep, plant = running_mission()
+    lockstep.gcs_heartbeat_period = None
+    lockstep.run_for(40.0)
+    snap = lockstep.core.snapshot()
+    assert snap.mode is Mode.AUTO and snap.active_faults == ("gcs silent",) and plant.truth.throttle > 0.9
+    texts = [e.text for e in lockstep.events if e.kind is EventKind.FAULT_TRIGGERED]
+    assert texts == ["Ground station silent 30 s: carrying on in auto"]
+    lockstep.gcs_heartbeat_period = 1.0
+    lockstep.run_for(1.0)
+    assert lockstep.core.snapshot().active_faults == ()
+    assert lockstep.events_of(EventKind.FAULT_CLEARED)[-1].text == "Ground station heard again"
+
+
+@pytest.mark.parametrize("action, mode, text", [(2, Mode.HOLD, "Ground station lost: holding"),
+                                                (3, Mode.RETURN, "Ground station lost: returning home")])
+def test_link_loss_action_hold_or_return(action, mode, text):
+    lockstep, plant = running_mission()
+    assert lockstep.set_param("GCS_LOSS_ACTION", action).accepted
+    lockstep.gcs_heartbeat_period = None
+    assert lockstep.run_until_true(lambda: lockstep.core.snapshot().mode is mode, timeout=31.0)
+    assert lockstep.events_of(EventKind.MODE_CHANGED)[-1].text == text
+    lockstep.gcs_heartbeat_period = 1.0
+    lockstep.run_for(2.0)
+    assert lockstep.core.snapshot().mode is mode   # the operator, now heard again, decides what next
+
+
+def _left_alone(**plant_config):
+    """A boat booted with no ground station at all."""
+    return Lockstep(Plant(PlantConfig(rudder_calibrated=True, **plant_config), seed=3), AutopilotCore(),
+                    gcs_heartbeat_period=None)
+
+
+def test_a_boat_that_never_heard_a_ground_station_has_no_link_to_lose():
+    lockstep = _left_alone(gps_startup_s=2.0)
+    assert lockstep.set_param("GCS_LOSS_ACTION", 1).accepted
+    lockstep.core.set_actuators_enabled(lockstep.t, True)
+    lockstep.run_for(60.0)
+    snap = lockstep.core.snapshot()
+    assert snap.active_faults == () and snap.not_ready == ""
+    assert [e for e in lockstep.events if e.kind is EventKind.FAULT_TRIGGERED] == []
+
+
+def test_before_the_first_fix_the_boat_is_waiting_for_gps_not_faulted():
+    lockstep = _left_alone(gps_startup_s=40.0)
+    lockstep.run_for(30.0)   # three times GPS_BAD_TIMEOUT without a fix
+    snap = lockstep.core.snapshot()
+    assert snap.mode is Mode.MANUAL and snap.active_faults == () and snap.not_ready == "waiting for GPS"
+    assert [e.text for e in lockstep.events if e.severity <= 4] == []   # nothing at warning or worse
+    lockstep.core.set_actuators_enabled(lockstep.t, True)
+    refused = lockstep.request_mode(Mode.AUTO)
+    assert not refused.accepted and refused.reason == "waiting for GPS"
+    assert lockstep.run_until_true(lambda: lockstep.core.snapshot().position_fix, timeout=30.0)
+    assert lockstep.core.snapshot().not_ready == ""
 
 
 def test_emergency_stop_and_recovery_through_manual():

@@ -23,9 +23,9 @@ def test_published_table_is_generated_from_the_rows():
 
 
 def test_a_row_that_does_not_hold_is_reported():
-    """The checker itself: the 29 s silence row judged against the 31 s row's expectation fails."""
+    """The checker itself: the 29 s silence row judged against the faulting 31 s row's expectation fails."""
     by_name = {s.name: s for s in SCENARIOS}
     seen = run_scenario(by_name["gcs_silent_29s"])
-    found = problems(by_name["gcs_silent_31s"], seen)
+    found = problems(by_name["gcs_silent_31s_fault"], seen)
     assert any(f.startswith("mode: expected Mode.FAULT") for f in found)
     assert "no STATUSTEXT containing 'Fault: gcs silent'" in found

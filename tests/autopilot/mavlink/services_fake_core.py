@@ -10,7 +10,7 @@ from dataclasses import dataclass, field, replace
 from typing import Sequence
 
 from autopilot.api import (BatteryState, CommandResult, Event, EventKind, MissionChange, MissionFrame,
-                           MissionItem, MissionResult, Mode, Refusal, SubsystemHealth, VehicleSnapshot)
+                           MissionItem, MissionResult, MissionState, Mode, Refusal, SubsystemHealth, VehicleSnapshot)
 from autopilot.params import ParameterStore
 
 NAV_COMMANDS = {16, 20}          # NAV_WAYPOINT, NAV_RETURN_TO_LAUNCH
@@ -103,7 +103,14 @@ class FakeCore:
         return []
 
     def snapshot(self) -> VehicleSnapshot:
-        return replace(self.state, mission_count=len(self.mission.items()))
+        """The fake has one notion of where the mission is: `mission_current` (and the state it is given)."""
+        state = self.state.mission_state
+        if not self.mission.items():
+            state = MissionState.NO_MISSION
+        elif state is MissionState.NO_MISSION:
+            state = MissionState.NOT_STARTED
+        return replace(self.state, mission_count=len(self.mission.items()), mission_state=state,
+                       mission_seq=self.state.mission_current)
 
     def drain_events(self) -> list[Event]:
         events, self.events = self.events, []
