@@ -19,6 +19,7 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "can-hub": ("canbus.cli", "run the loopback CAN hub (socketcand protocol) that joins SITL processes"),
     "bridge": ("gcs_bridge.cli", "run the MAVLink link layer standalone (e.g. serial radio to UDP)"),
     "mission": ("survey.cli", "plan, preview, upload, download and watch missions"),
+    "vehicle": ("survey.vehicle_cli", "status, mode, arm/disarm and parameters of the boat (a small ground station)"),
     "evaluate": ("evaluation.cli_evaluate", "run thesis missions in lockstep SITL and report crosstrack"),
     "replay": ("evaluation.cli_replay", "replay a recorded log through the control core"),
     "sweep": ("evaluation.cli_sweep", "run a batch of evaluations over a grid of conditions"),

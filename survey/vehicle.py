@@ -3,7 +3,7 @@
     async with connect("udpin://0.0.0.0:14540") as boat:
         await boat.upload(mission)
         assert await boat.download() == mission
-        await boat.start()          # arms the actuators (MAVSDK action), then MAV_CMD_MISSION_START
+        await boat.start()          # arms the actuators, then MAV_CMD_MISSION_START
 
 Missions go through the mission_raw plugin, so frames and commands reach the boat exactly as the
 `Mission` holds them (LOCAL_OFFSET_NED for relative missions). An ArduPilot-style autopilot (the
@@ -14,6 +14,7 @@ fields) go through MAVSDK's mavlink_direct plugin. Every failure is a `VehicleEr
 """
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import json
 import math
@@ -21,15 +22,29 @@ from dataclasses import dataclass
 from typing import AsyncIterator
 
 from mavsdk.asyncio import Autopilot, ComponentType, Configuration, Mavsdk, MavsdkConnectionError
-from mavsdk.asyncio.plugins.action import ActionAsync, ActionError
 from mavsdk.asyncio.plugins.mavlink_direct import MavlinkDirectAsync, MavlinkDirectError, MavlinkMessage
 from mavsdk.asyncio.plugins.mission_raw import MissionItem, MissionRawAsync, MissionRawError, MissionRawResult
+from mavsdk.asyncio.plugins.param import ParamAsync, ParamError, ParamResult
 from mavsdk.asyncio.plugins.telemetry import TelemetryAsync
 from mavsdk.logging import log_subscribe
 
+import mavlink_dialect
+from mavlink_dialect import modes
+from mavlink_dialect.modes import SeaSlugMode
 from survey.model import GLOBAL_FRAMES, Mission, MissionError, Waypoint, check_capacity, item_int_scale
+from survey.status import VehicleStatus
 
 DEFAULT_URL = "udpin://0.0.0.0:14540"
+MAV_CMD_COMPONENT_ARM_DISARM = 400
+MAV_MODE_FLAG_SAFETY_ARMED = 128
+HEARTBEAT_WAIT_S = 3.0
+REFUSAL_TEXT_WAIT_S = 1.0     # the boat sends its reason right after the COMMAND_ACK
+REFUSAL_PREFIX = "Command refused: "
+STATUSTEXT_CHUNK = 50
+MAV_CMD_DO_SET_MODE = 176
+PARAM_WAIT_S = 10.0
+STATUS_LISTEN_S = 2.5          # the slowest stream the status line reads (BATTERY_STATUS) is 0.5 Hz
+PARAM_REFUSAL_PREFIXES = ("Parameter refused: ", "Unknown parameter")
 DEFAULT_CONNECT_TIMEOUT_S = 15.0
 MAV_CMD_MISSION_START = 300
 MAV_RESULT_NAMES = {0: "ACCEPTED", 1: "TEMPORARILY_REJECTED", 2: "DENIED", 3: "UNSUPPORTED", 4: "FAILED", 5: "IN_PROGRESS", 6: "CANCELLED"}
@@ -44,6 +59,16 @@ MISSION_RAW_REASONS = {
     MissionRawResult.INT_MESSAGES_NOT_SUPPORTED: "the boat does not speak the MISSION_ITEM_INT protocol",
     MissionRawResult.TRANSFER_CANCELLED: "the mission transfer was cancelled",
     MissionRawResult.NO_MISSION_AVAILABLE: "the boat has no mission",
+}
+
+
+PARAM_REASONS = {
+    ParamResult.TIMEOUT: "the boat did not answer in time (is the name right?)",
+    ParamResult.NO_SYSTEM: "no boat is connected",
+    ParamResult.WRONG_TYPE: "the boat holds it with another type",
+    ParamResult.PARAM_NAME_TOO_LONG: "parameter names have at most 16 characters",
+    ParamResult.DOES_NOT_EXIST: "the boat has no such parameter",
+    ParamResult.VALUE_OUT_OF_RANGE: "the value is out of range",
 }
 
 
@@ -116,7 +141,7 @@ class Boat:
         self.mission_raw = MissionRawAsync(self.system)
         self.telemetry = TelemetryAsync(self.system)
         self.direct = MavlinkDirectAsync(self.system)
-        self.action = ActionAsync(self.system)
+        self.param = ParamAsync(self.system)
 
     @property
     def home_first(self) -> bool:
@@ -161,26 +186,168 @@ class Boat:
 
     async def start(self, arm: bool = True) -> None:
         """Arm the actuators (unless `arm` is False), then MAV_CMD_MISSION_START from the first item:
-        the boat switches to Auto and follows the mission."""
-        if arm:
-            try:
-                await self.action.arm()
-            except ActionError as exc:
-                raise VehicleError(f"the boat refused to enable its actuators (arm): {exc.result.name}") from None
-        system_id = await self.system.get_system_id()
-        fields = {
-            "target_system": system_id, "target_component": 1, "command": MAV_CMD_MISSION_START, "confirmation": 0,
-            "param1": 0.0, "param2": 0.0, "param3": 0.0, "param4": 0.0, "param5": 0.0, "param6": 0.0, "param7": 0.0,
-        }
-        command = MavlinkMessage(message_name="COMMAND_LONG", system_id=0, component_id=0, target_system_id=system_id,
-                                 target_component_id=1, fields_json=json.dumps(fields))
+        the boat switches to Auto and follows the mission. A refused start leaves the boat as it was:
+        actuators this call enabled are disabled again."""
+        armed_here = arm and not await self.armed()
+        if armed_here:
+            await self.command("enable the actuators (arm)", MAV_CMD_COMPONENT_ARM_DISARM, 1.0)
         try:
-            ack = await self.direct.send_command(command)
-        except MavlinkDirectError as exc:
-            raise VehicleError(f"starting the mission failed: the boat did not acknowledge MISSION_START ({exc.result.name})") from None
-        result = json.loads(ack.fields_json).get("result")
-        if result != 0:
-            raise VehicleError(f"the boat refused to start the mission: MISSION_START {MAV_RESULT_NAMES.get(result, result)}")
+            await self.command("start the mission", MAV_CMD_MISSION_START, 0.0)
+        except VehicleError:
+            if armed_here:
+                with contextlib.suppress(VehicleError):
+                    await self.command("disable the actuators again (disarm)", MAV_CMD_COMPONENT_ARM_DISARM, 0.0)
+            raise
+
+    async def armed(self) -> bool:
+        """The armed flag of the boat's next HEARTBEAT."""
+        heartbeat = await self.next_message("HEARTBEAT")
+        return bool(heartbeat["base_mode"] & MAV_MODE_FLAG_SAFETY_ARMED)
+
+    async def next_message(self, name: str, timeout_s: float = HEARTBEAT_WAIT_S) -> dict:
+        """The fields of the next `name` message from the boat."""
+        async def first() -> dict:
+            async for message in self.direct.subscribe_message(name):
+                return json.loads(message.fields_json)
+        try:
+            return await asyncio.wait_for(first(), timeout_s)
+        except asyncio.TimeoutError:
+            raise VehicleError(f"the boat sent no {name} within {timeout_s:g} s") from None
+
+    async def command(self, what: str, command_id: int, *params: float) -> None:
+        """COMMAND_LONG to the autopilot; a refusal raises VehicleError with the boat's own reason (the
+        STATUSTEXT it sends with the COMMAND_ACK) and the MAV_RESULT."""
+        system_id = await self.system.get_system_id()
+        values = tuple(params) + (0.0,) * (7 - len(params))
+        fields = {"target_system": system_id, "target_component": 1, "command": command_id, "confirmation": 0,
+                  **{f"param{i}": value for i, value in enumerate(values, 1)}}
+        message = MavlinkMessage(message_name="COMMAND_LONG", system_id=0, component_id=0,
+                                 target_system_id=system_id, target_component_id=1, fields_json=json.dumps(fields))
+        async with self.status_texts() as texts:
+            try:
+                ack = await self.direct.send_command(message)
+            except MavlinkDirectError as exc:
+                raise VehicleError(f"could not {what}: the boat did not acknowledge ({exc.result.name})") from None
+            result = json.loads(ack.fields_json).get("result")
+            if result == 0:
+                return
+            reason = await texts.refusal()
+        code = MAV_RESULT_NAMES.get(result, result)
+        raise VehicleError(f"the boat refused to {what}: {reason} ({code})" if reason else
+                           f"the boat refused to {what} ({code})")
+
+    async def set_mode(self, mode: SeaSlugMode) -> None:
+        """MAV_CMD_DO_SET_MODE with the mode's custom_mode (the mode table QGC uses too)."""
+        await self.command(f"switch to {modes.info(mode).name}", MAV_CMD_DO_SET_MODE,
+                           float(modes.MODE_FLAG_CUSTOM_MODE_ENABLED), float(modes.custom_mode(mode)))
+
+    async def arm(self, enabled: bool = True) -> None:
+        await self.command("enable the actuators (arm)" if enabled else "disable the actuators (disarm)",
+                           MAV_CMD_COMPONENT_ARM_DISARM, 1.0 if enabled else 0.0)
+
+    async def get_parameter(self, name: str) -> float:
+        try:
+            return await asyncio.wait_for(self.param.get_param_float(name), PARAM_WAIT_S)
+        except ParamError as exc:
+            raise VehicleError(f"could not read {name}: {PARAM_REASONS.get(exc.result, exc.result.name)}") from None
+        except asyncio.TimeoutError:
+            raise VehicleError(f"the boat did not answer the read of {name} within {PARAM_WAIT_S:g} s") from None
+
+    async def set_parameter(self, name: str, value: float) -> float:
+        """Set and return the value the boat holds; a refusal raises with the boat's reason."""
+        async with self.status_texts() as texts:
+            try:
+                await asyncio.wait_for(self.param.set_param_float(name, value), PARAM_WAIT_S)
+                return await self.get_parameter(name)
+            except (ParamError, asyncio.TimeoutError) as exc:
+                reason = await texts.refusal(prefixes=PARAM_REFUSAL_PREFIXES)
+                if not reason:
+                    reason = PARAM_REASONS.get(exc.result, exc.result.name) \
+                        if isinstance(exc, ParamError) else "no answer"
+                raise VehicleError(f"the boat refused {name} = {value:g}: {reason}") from None
+
+    async def status(self, listen_s: float = STATUS_LISTEN_S) -> VehicleStatus:
+        """Listen `listen_s` seconds (every stream has sent by then) and sum up what arrived."""
+        await self.direct.load_custom_xml(mavlink_dialect.xml_path().read_text())
+        latest: dict[str, dict] = {}
+        batteries: dict[int, dict] = {}
+
+        async def keep(name: str) -> None:
+            async for message in self.direct.subscribe_message(name):
+                fields = json.loads(message.fields_json)
+                if name == "BATTERY_STATUS":
+                    batteries[fields["id"]] = fields
+                latest[name] = fields
+
+        names = ("HEARTBEAT", "SYS_STATUS", "GPS_RAW_INT", "BATTERY_STATUS", "MISSION_CURRENT", "NODE_STATUS")
+        tasks = [asyncio.ensure_future(keep(name)) for name in names]
+        try:
+            await asyncio.sleep(listen_s)
+        finally:
+            for task in tasks:
+                task.cancel()
+            await asyncio.gather(*tasks, return_exceptions=True)
+        if "HEARTBEAT" not in latest:
+            raise VehicleError(f"the boat sent no HEARTBEAT within {listen_s:g} s")
+        return VehicleStatus.from_messages(latest, batteries)
+
+    @contextlib.asynccontextmanager
+    async def status_texts(self) -> AsyncIterator["StatusTexts"]:
+        """Collect the boat's STATUSTEXT while the block runs (subscribed before it starts)."""
+        texts = StatusTexts()
+
+        async def collect() -> None:
+            async for message in self.direct.subscribe_message("STATUSTEXT"):
+                texts.add(json.loads(message.fields_json))
+
+        task = asyncio.ensure_future(collect())
+        await asyncio.sleep(0)   # the subscription is made when the task first runs
+        try:
+            yield texts
+        finally:
+            task.cancel()
+            await asyncio.gather(task, return_exceptions=True)
+
+
+class StatusTexts:
+    """STATUSTEXT received during a command, chunks joined (MAVLink 2 id/chunk_seq)."""
+
+    def __init__(self) -> None:
+        self.texts: list[str] = []
+        self._chunks: dict[int, list[str]] = {}
+        self._arrived = asyncio.Event()
+
+    def add(self, fields: dict) -> None:
+        text, text_id = str(fields.get("text", "")), int(fields.get("id", 0) or 0)
+        if text_id:
+            parts = self._chunks.setdefault(text_id, [])
+            parts.append(text)
+            if len(text) == STATUSTEXT_CHUNK:
+                return            # more to come
+            text = "".join(self._chunks.pop(text_id))
+        self.texts.append(text)
+        self._arrived.set()
+
+    async def refusal(self, timeout_s: float = REFUSAL_TEXT_WAIT_S, prefixes: tuple[str, ...] = (REFUSAL_PREFIX,)) -> str:
+        """The boat's reason for a refusal ('' if none came in time)."""
+        loop = asyncio.get_running_loop()
+        deadline = loop.time() + timeout_s
+        while True:
+            for text in self.texts:
+                for prefix in prefixes:
+                    if text.startswith(prefix):
+                        return text[len(prefix):] if prefix.endswith(": ") else text
+            remaining = deadline - loop.time()
+            if remaining <= 0:
+                if not self._chunks:
+                    return ""
+                # a text of a whole number of chunks has no short last one to say it ended
+                self.texts += ["".join(parts) for parts in self._chunks.values()]
+                self._chunks.clear()
+                continue
+            self._arrived.clear()
+            with contextlib.suppress(asyncio.TimeoutError):
+                await asyncio.wait_for(self._arrived.wait(), remaining)
 
 
 @contextlib.asynccontextmanager

@@ -127,7 +127,7 @@ class MissionWatch:
 
     def mission_current(self, t: float, seq: int, mission_state: int = 0) -> None:
         self._current_seq = seq - self.seq_offset
-        if mission_state == MISSION_STATE_COMPLETE and self._seen_auto:
+        if mission_state == MISSION_STATE_COMPLETE:   # also when it finished before watching began
             self._complete = True
 
     def item_reached(self, t: float, seq: int) -> None:

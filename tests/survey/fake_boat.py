@@ -115,15 +115,17 @@ class FakeBoat:
             self.armed = msg.param1 == 1.0
         elif msg.command == m.MAV_CMD_MISSION_START:
             if not self.armed:
-                result = m.MAV_RESULT_TEMPORARILY_REJECTED
+                result, reason = m.MAV_RESULT_TEMPORARILY_REJECTED, "actuators are disabled (disarmed)"
             elif self.mission_items:
                 self.mode, self.state = ROVER_AUTO, m.MAV_STATE_ACTIVE
                 self._running_since, self._reached = time.monotonic(), -1
             else:
-                result = m.MAV_RESULT_DENIED
+                result, reason = m.MAV_RESULT_DENIED, "there is no mission"
         elif msg.command != m.MAV_CMD_REQUEST_MESSAGE:
             result = m.MAV_RESULT_UNSUPPORTED
         self.conn.mav.command_ack_send(msg.command, result, 0, 0, msg.get_srcSystem(), msg.get_srcComponent())
+        if result not in (m.MAV_RESULT_ACCEPTED, m.MAV_RESULT_UNSUPPORTED):
+            self.conn.mav.statustext_send(m.MAV_SEVERITY_WARNING, f"Command refused: {reason}".encode())
 
     def _sail(self, now: float) -> None:
         if self._running_since is None:

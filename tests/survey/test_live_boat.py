@@ -79,13 +79,14 @@ async def test_a_mission_too_big_for_the_boat_is_refused_and_the_old_one_kept():
 async def test_clear_and_start(fake):
     async with connect(url(fake.port), timeout_s=5) as boat:
         await boat.upload(thesis_mission("bowtie"))
-        with pytest.raises(VehicleError, match="refused to start the mission: MISSION_START TEMPORARILY_REJECTED"):
+        with pytest.raises(VehicleError, match=r"refused to start the mission: actuators are disabled \(disarmed\) "
+                                               r"\(TEMPORARILY_REJECTED\)"):
             await boat.start(arm=False)  # the fake, like the SeaSlug, starts only with actuators enabled
         await boat.clear()
         assert await boat.download() == mission_from_positions([]) and fake.mission_items == []
-        with pytest.raises(VehicleError, match="refused to start the mission: MISSION_START DENIED"):
+        with pytest.raises(VehicleError, match=r"refused to start the mission: there is no mission \(DENIED\)"):
             await boat.start()
-        assert fake.armed
+        assert not fake.armed   # a refused start leaves the boat as it was
         await boat.upload(thesis_mission("bowtie"))
         await boat.start()
         assert fake.mode == 10  # Rover AUTO

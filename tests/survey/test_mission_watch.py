@@ -64,6 +64,17 @@ def test_completion_on_the_last_item_reached_even_when_hold_follows():
     assert status.outcome is Outcome.COMPLETE and status.current == 4 and status.distance_to_go_m == 0.0
 
 
+def test_a_mission_that_finished_before_watching_began_is_complete():
+    # `mission start`, a pause longer than the mission, then `mission watch`: the boat is in Hold,
+    # its MISSION_CURRENT says COMPLETE (5) at the last item
+    w = MissionWatch(SQUARE, 2.0, 1, link_timeout_s=5.0, left_auto_grace_s=2.0)
+    w.begin(0.0)
+    w.heartbeat(0.0, *HOLD, ACTIVE)
+    w.mission_current(0.5, 4, mission_state=5)
+    status = w.status(1.0)
+    assert status.outcome is Outcome.COMPLETE and status.current == 4
+
+
 def test_home_first_numbering_is_shifted():
     w = watch(offset=1)
     w.mission_current(1.0, 1)  # MAVLink item 1 = our first item
