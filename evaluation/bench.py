@@ -70,8 +70,8 @@ def lockstep_figures(mission: str = "trapezoid", seconds: float = 300.0) -> dict
     plant = _TimedPlant(make_plant(EvaluationSpec(mission=mission), start))
     lock = Lockstep(plant, timed, PERIOD_S)
     lock.upload(mission_items(waypoints))
-    # As the runner's operator: with a fix, arm and start, retried each second while refused (a fault
-    # trigger such as "gps bad" clears a moment after the first fix). Unchecked, the figures were Manual's.
+    # As the runner's operator: with a fix, arm and start, retried each second while refused (the core
+    # may still be short of a subsystem, e.g. the 1 Hz DST800). Unchecked, the figures were Manual's.
     while not (core.snapshot().position_fix and core.set_actuators_enabled(lock.t, True).accepted
                and lock.start_mission(0).accepted):
         if lock.t > FIX_TIMEOUT_S:

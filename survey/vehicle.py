@@ -42,6 +42,7 @@ REFUSAL_TEXT_WAIT_S = 1.0     # the boat sends its reason right after the COMMAN
 REFUSAL_PREFIX = "Command refused: "
 STATUSTEXT_CHUNK = 50
 MAV_CMD_DO_SET_MODE = 176
+COMMAND_ATTEMPTS = 3
 PARAM_WAIT_S = 10.0
 STATUS_LISTEN_S = 2.5          # the slowest stream the status line reads (BATTERY_STATUS) is 0.5 Hz
 PARAM_REFUSAL_PREFIXES = ("Parameter refused: ", "Unknown parameter")
@@ -189,12 +190,12 @@ class Boat:
         the boat switches to Auto and follows the mission. A refused start leaves the boat as it was:
         actuators this call enabled are disabled again."""
         armed_here = arm and not await self.armed()
-        if armed_here:
-            await self.command("enable the actuators (arm)", MAV_CMD_COMPONENT_ARM_DISARM, 1.0)
         try:
+            if armed_here:
+                await self.command("enable the actuators (arm)", MAV_CMD_COMPONENT_ARM_DISARM, 1.0)
             await self.command("start the mission", MAV_CMD_MISSION_START, 0.0)
         except VehicleError:
-            if armed_here:
+            if armed_here:   # also when the arm's ACK was lost but the boat did arm
                 with contextlib.suppress(VehicleError):
                     await self.command("disable the actuators again (disarm)", MAV_CMD_COMPONENT_ARM_DISARM, 0.0)
             raise
@@ -224,10 +225,16 @@ class Boat:
         message = MavlinkMessage(message_name="COMMAND_LONG", system_id=0, component_id=0,
                                  target_system_id=system_id, target_component_id=1, fields_json=json.dumps(fields))
         async with self.status_texts() as texts:
-            try:
-                ack = await self.direct.send_command(message)
-            except MavlinkDirectError as exc:
-                raise VehicleError(f"could not {what}: the boat did not acknowledge ({exc.result.name})") from None
+            for attempt in range(1, COMMAND_ATTEMPTS + 1):
+                try:
+                    ack = await self.direct.send_command(message)
+                    break
+                except MavlinkDirectError as exc:
+                    # MAVSDK gives up after about 1.5 s; a radio (or a busy machine) can lose or delay
+                    # the ACK. Every command sent here is safe to repeat (arm, mode, start).
+                    if attempt == COMMAND_ATTEMPTS:
+                        raise VehicleError(f"could not {what}: the boat did not acknowledge "
+                                           f"({exc.result.name}, {COMMAND_ATTEMPTS} tries)") from None
             result = json.loads(ack.fields_json).get("result")
             if result == 0:
                 return
