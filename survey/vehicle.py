@@ -131,6 +131,17 @@ def _mission_raw_error(action: str, exc: MissionRawError) -> VehicleError:
     return VehicleError(f"{action} failed: {reason}")
 
 
+async def _retry_on_timeout(transfer):
+    """A whole mission transfer again when MAVSDK's timed out (a lossy radio, a busy machine): an
+    upload replaces the mission atomically, so a repeat is safe."""
+    for attempt in range(1, COMMAND_ATTEMPTS + 1):
+        try:
+            return await transfer()
+        except MissionRawError as exc:
+            if exc.result is not MissionRawResult.TIMEOUT or attempt == COMMAND_ATTEMPTS:
+                raise
+
+
 @dataclass
 class Boat:
     """A connected boat. Build it with `connect()`."""
@@ -162,7 +173,7 @@ class Boat:
         except MissionError as exc:
             raise VehicleError(f"upload refused before sending: {exc}") from None
         try:
-            await self.mission_raw.upload_mission(to_mission_items(mission, self.home_first))
+            await _retry_on_timeout(lambda: self.mission_raw.upload_mission(to_mission_items(mission, self.home_first)))
         except MissionRawError as exc:
             raise _mission_raw_error(f"uploading {len(mission)} items", exc) from None
         if verify:
@@ -174,14 +185,14 @@ class Boat:
 
     async def download(self) -> Mission:
         try:
-            items = await self.mission_raw.download_mission()
+            items = await _retry_on_timeout(self.mission_raw.download_mission)
         except MissionRawError as exc:
             raise _mission_raw_error("downloading the mission", exc) from None
         return from_mission_items(list(items), self.home_first)
 
     async def clear(self) -> None:
         try:
-            await self.mission_raw.clear_mission()
+            await _retry_on_timeout(self.mission_raw.clear_mission)
         except MissionRawError as exc:
             raise _mission_raw_error("clearing the mission", exc) from None
 
