@@ -98,7 +98,7 @@ PARAMETERS: tuple[ParamSpec, ...] = (
               "What the boat does when the ground station falls silent for GCS_TIMEOUT: 0 = carry on "
               "(warn; a mission keeps running, as with ArduPilot Rover's default FS_GCS_ENABLE 0), 1 = Fault "
               "and stop while navigating (the 2015 firmware, thesis §2.7), 2 = Hold (Rover FS_ACTION 2), "
-              "3 = Return home, or Hold without a home (Rover FS_ACTION 1). 2 and 3 act in Manual and Auto; "
+              "3 = Return home, or Hold without a home (Rover FS_ACTION 1). 2 and 3 act in Manual, Auto and Guided; "
               "a boat already holding or returning carries on.", integer=True, locked_in_auto=False),
     ParamSpec("GPS_BAD_TIMEOUT", 10.0, 0.5, 600.0, "s",
               "GPS without a good fix this long since the last one puts a navigating boat in Fault "
