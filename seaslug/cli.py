@@ -20,6 +20,7 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "bridge": ("gcs_bridge.cli", "run the MAVLink link layer standalone (e.g. serial radio to UDP)"),
     "mission": ("survey.cli", "plan, preview, upload, download and watch missions"),
     "vehicle": ("survey.vehicle_cli", "status, mode, arm/disarm and parameters of the boat (a small ground station)"),
+    "log": ("survey.cli_log", "export a run's tlog as survey data (NetCDF, CSV, GeoJSON, GPX), map or summarise it"),
     "evaluate": ("evaluation.cli_evaluate", "run thesis missions in lockstep SITL and report crosstrack"),
     "replay": ("evaluation.cli_replay", "replay a recorded log through the control core"),
     "sweep": ("evaluation.cli_sweep", "run a batch of evaluations over a grid of conditions"),
