@@ -27,12 +27,13 @@ import can
 import numpy as np
 
 import mavlink_dialect
-from autopilot.datalogger import _MODE_VALUES, CAN_EXTENDED_FLAG, FAULT_BITS, OTHER_FAULT_BIT
+from autopilot.datalogger import CAN_EXTENDED_FLAG, FAULT_BITS, OTHER_FAULT_BIT
 from canbus.frames import BusDecoder
 from canbus.nodes import NodeId, PrimaryError
+from mavlink_dialect.modes import SeaSlugMode
 
 KELVIN = 273.15
-MODE_NAMES = {value: name for name, value in _MODE_VALUES.items()}
+MODE_NAMES = {int(mode): mode.name.lower() for mode in SeaSlugMode}   # CONTROLLER_DATA.mode
 _MAGIC_V1, _MAGIC_V2 = 0xFE, 0xFD
 _SIGNED = 0x01
 # Readings older than this at a row are not used (twice the sensor's period).
