@@ -68,7 +68,7 @@ def _check_serial(url: str, device: str, baud: int, listen_s: float) -> CheckRes
         elif errno_ == 13:
             why = "permission denied: add the service user to group dialout (`sudo usermod -aG dialout seaslug`)"
         elif errno_ == 11:
-            why = "in use by another process (is seaslug-autopilot running? `sudo systemctl stop seaslug-autopilot`)"
+            why = "locked by another program (`fuser` on the device names it)"
         else:
             why = str(exc)
         return CheckResult(False, f"radio {url}: {why}")
