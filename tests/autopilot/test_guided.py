@@ -54,10 +54,11 @@ def test_guided_is_refused_without_a_position_fix():
     assert not result.accepted and result.refusal is Refusal.TEMPORARILY_REJECTED
 
 
-def test_guided_faults_like_auto_when_the_ground_station_falls_silent():
+def test_guided_faults_like_auto_when_the_ground_station_falls_silent_and_the_link_loss_action_is_fault():
     lockstep, plant, frame = make()
     core = lockstep.core
     assert core.params.set("GCS_TIMEOUT", 2.0, Mode.MANUAL).accepted
+    assert core.params.set("GCS_LOSS_ACTION", 1.0, Mode.MANUAL).accepted
     assert core.reposition(lockstep.t, *frame.to_global(300.0, 0.0)).accepted
     lockstep.gcs_heartbeat_period = None
     assert lockstep.run_until_true(lambda: core.snapshot().mode is Mode.FAULT, timeout=3.0)
