@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from mavlink_dialect import modes
+from mavlink_dialect.statustext import StatusTextAssembler
 
 MAV_STATE_CRITICAL = 5        # what the autopilot reports in Fault
 MAV_STATE_EMERGENCY = 6
@@ -42,6 +43,7 @@ class ConsoleEcho:
         self.system_id = system_id
         self.ready_suffix = ready_suffix     # e.g. where QGC and MAVSDK find the boat
         self.state = _BoatState()
+        self.texts = StatusTextAssembler()
 
     def _say(self, text: str) -> str:
         return f"boat {self.system_id}: {text}"
@@ -68,9 +70,10 @@ class ConsoleEcho:
             state.position = (msg.lat / 1e7, msg.lon / 1e7)
             state.heading_deg = msg.hdg / 100.0 if msg.hdg != 65535 else None
         elif kind == "STATUSTEXT":
-            text = msg.text.rstrip("\x00") if isinstance(msg.text, str) else msg.text
             severity = _SEVERITY_NAMES[msg.severity] if 0 <= msg.severity < len(_SEVERITY_NAMES) else "?"
-            lines.append(self._say(f"{text}" if msg.severity >= 5 else f"{severity}: {text}"))
+            raw = msg.text if isinstance(msg.text, str) else msg.text.decode("utf-8", errors="replace")
+            for text in self.texts.add(raw.rstrip("\x00"), msg.id):
+                lines.append(self._say(text if msg.severity >= 5 else f"{severity}: {text}"))
         elif kind == "MISSION_ITEM_REACHED":
             lines.append(self._say(f"reached waypoint {msg.seq}"))
         if not state.ready_said and self._ready():

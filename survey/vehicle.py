@@ -31,6 +31,7 @@ from mavsdk.logging import log_subscribe
 import mavlink_dialect
 from mavlink_dialect import modes
 from mavlink_dialect.modes import SeaSlugMode
+from mavlink_dialect.statustext import StatusTextAssembler
 from survey.model import GLOBAL_FRAMES, Mission, MissionError, Waypoint, check_capacity, item_int_scale
 from survey.status import VehicleStatus
 
@@ -40,7 +41,6 @@ MAV_MODE_FLAG_SAFETY_ARMED = 128
 HEARTBEAT_WAIT_S = 3.0
 REFUSAL_TEXT_WAIT_S = 1.0     # the boat sends its reason right after the COMMAND_ACK
 REFUSAL_PREFIX = "Command refused: "
-STATUSTEXT_CHUNK = 50
 MAV_CMD_DO_SET_MODE = 176
 COMMAND_ATTEMPTS = 3
 PARAM_WAIT_S = 10.0
@@ -332,19 +332,14 @@ class StatusTexts:
 
     def __init__(self) -> None:
         self.texts: list[str] = []
-        self._chunks: dict[int, list[str]] = {}
+        self._assembler = StatusTextAssembler()
         self._arrived = asyncio.Event()
 
     def add(self, fields: dict) -> None:
-        text, text_id = str(fields.get("text", "")), int(fields.get("id", 0) or 0)
-        if text_id:
-            parts = self._chunks.setdefault(text_id, [])
-            parts.append(text)
-            if len(text) == STATUSTEXT_CHUNK:
-                return            # more to come
-            text = "".join(self._chunks.pop(text_id))
-        self.texts.append(text)
-        self._arrived.set()
+        texts = self._assembler.add(str(fields.get("text", "")), int(fields.get("id", 0) or 0))
+        if texts:
+            self.texts += texts
+            self._arrived.set()
 
     async def refusal(self, timeout_s: float = REFUSAL_TEXT_WAIT_S, prefixes: tuple[str, ...] = (REFUSAL_PREFIX,)) -> str:
         """The boat's reason for a refusal ('' if none came in time)."""
@@ -357,11 +352,10 @@ class StatusTexts:
                         return text[len(prefix):] if prefix.endswith(": ") else text
             remaining = deadline - loop.time()
             if remaining <= 0:
-                if not self._chunks:
+                leftovers = self._assembler.flush()
+                if not leftovers:
                     return ""
-                # a text of a whole number of chunks has no short last one to say it ended
-                self.texts += ["".join(parts) for parts in self._chunks.values()]
-                self._chunks.clear()
+                self.texts += leftovers
                 continue
             self._arrived.clear()
             with contextlib.suppress(asyncio.TimeoutError):

@@ -6,10 +6,10 @@ from typing import Any, Hashable
 
 from autopilot.api import Mode, VehicleCore
 from mavlink_dialect.modes import SeaSlugMode
+from mavlink_dialect.statustext import STATUSTEXT_CHUNK
 
 from .profiles import IdentityProfile
 
-STATUSTEXT_CHUNK = 50  # STATUSTEXT.text length; longer texts go out as chunks sharing an id
 # A refusal is answered every time (COMMAND_ACK, MISSION_ACK, PARAM_VALUE), but its STATUSTEXT goes out
 # at most once per kind in this period: QGC lists each one in red, and on a 57600 radio the echo of a
 # request QGC repeats costs bandwidth too.

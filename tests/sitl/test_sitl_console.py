@@ -66,3 +66,12 @@ def test_a_boat_that_comes_up_with_a_fix_is_ready_at_once():
 def test_other_systems_are_not_this_boat():
     echo = ConsoleEcho(2)
     assert _echo(echo, [Boat(system_id=3).heartbeat(modes.SeaSlugMode.MANUAL)]) == []
+
+
+def test_a_long_statustext_prints_as_one_line():
+    boat, echo = Boat(), ConsoleEcho(2)
+    text = b"Not ready for Auto: waiting for GPS; core subsystems not ready: imu, dst800, rudder, prop"
+    chunks = [boat(mav.MAVLink_statustext_message(mav.MAV_SEVERITY_NOTICE, text[i:i + 50], 7, seq))
+              for seq, i in enumerate(range(0, len(text), 50))]
+    assert len(chunks) == 2
+    assert _echo(echo, chunks) == [f"boat 2: {text.decode()}"]
