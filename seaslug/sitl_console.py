@@ -2,7 +2,8 @@
 
 `ConsoleEcho` turns the MAVLink messages the autopilot sends to the launcher's console endpoint into
 lines: the boat's state once it is ready (heartbeat and a GPS fix), mode changes, arming and
-disarming, waypoints reached and every STATUSTEXT (faults and refusals among them). Telemetry that
+disarming and every STATUSTEXT (faults, refusals and waypoints reached among them: the boat says
+each in a text, so MISSION_ITEM_REACHED is not echoed again). Telemetry that
 merely repeats the state prints nothing.
 """
 from __future__ import annotations
@@ -74,8 +75,6 @@ class ConsoleEcho:
             raw = msg.text if isinstance(msg.text, str) else msg.text.decode("utf-8", errors="replace")
             for text in self.texts.add(raw.rstrip("\x00"), msg.id):
                 lines.append(self._say(text if msg.severity >= 5 else f"{severity}: {text}"))
-        elif kind == "MISSION_ITEM_REACHED":
-            lines.append(self._say(f"reached waypoint {msg.seq}"))
         if not state.ready_said and self._ready():
             state.ready_said = True
             lines.insert(0, self._say(self._ready_text()))

@@ -179,7 +179,7 @@ def _print_preview(args: argparse.Namespace, mission: Mission) -> None:
         return
     hours, rest = divmod(result.duration_s, 3600.0)
     print(f"{mission.name or args.file.name}: {result.waypoints} waypoints{' (relative)' if mission.is_relative else ''}, "
-          f"{result.total_length_m / 1000.0:.2f} km, {result.turns} turns")
+          f"{result.total_length_m / 1000.0:.2f} km, {result.turns} turn{'' if result.turns == 1 else 's'}")
     print(f"at {result.water_speed_mps:g} m/s: {int(hours)} h {rest / 60.0:.0f} min")
     print(f"energy: {result.total_wh:.1f} Wh (electronics {result.electronics_wh:.1f} Wh, actuators {result.actuator_wh:.1f} Wh"
           + (f", solar in {result.solar_wh:.1f} Wh)" if result.solar_wh else ")"))

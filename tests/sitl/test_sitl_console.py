@@ -45,7 +45,8 @@ def test_ready_once_then_only_changes():
     assert _echo(echo, [manual, *_fix(boat), manual, manual]) == []
     assert _echo(echo, [boat.heartbeat(modes.SeaSlugMode.MANUAL, armed=True)] * 3) == ["boat 2: armed"]
     assert _echo(echo, [boat.heartbeat(modes.SeaSlugMode.AUTO, armed=True)] * 3) == ["boat 2: mode Auto"]
-    assert _echo(echo, [boat(mav.MAVLink_mission_item_reached_message(2))]) == ["boat 2: reached waypoint 2"]
+    # the boat's own STATUSTEXT says a waypoint was reached; MISSION_ITEM_REACHED would say it twice
+    assert _echo(echo, [boat(mav.MAVLink_mission_item_reached_message(2))]) == []
     fault = boat.heartbeat(modes.SeaSlugMode.FAULT, armed=False, system_status=5)
     assert _echo(echo, [fault, fault]) == ["boat 2: mode Fault", "boat 2: disarmed"]
 
