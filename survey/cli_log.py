@@ -18,20 +18,21 @@ from survey.maps import MAP_VARIABLES, NO_SALINITY, MapError, format_summary, pl
 from survey.runlog import RunLogError, read_run
 
 EXIT_ERROR = 1
+TLOG_HELP = "a tlog the autopilot wrote (SITL, boat or evaluate --log)"
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
     sub = parser.add_subparsers(dest="action", metavar="ACTION", required=True)
     out = sub.add_parser("export", help="the run's measurements as one time series: netcdf (CF-1.8), csv, geojson, gpx")
-    out.add_argument("tlog", type=Path)
+    out.add_argument("tlog", type=Path, help=TLOG_HELP)
     out.add_argument("--format", required=True, help=f"one of {', '.join(FORMATS)}")
     out.add_argument("-o", "--output", type=Path, help="file to write (default: the tlog's name with the format's suffix)")
     plot = sub.add_parser("plot", help="a map of the track coloured by a measurement, with a colour bar")
-    plot.add_argument("tlog", type=Path)
+    plot.add_argument("tlog", type=Path, help=TLOG_HELP)
     plot.add_argument("--map", required=True, metavar="VARIABLE", help=f"one of {', '.join(MAP_VARIABLES)}")
     plot.add_argument("-o", "--output", type=Path, help="PNG to write (default: the tlog's name, -VARIABLE.png)")
     info = sub.add_parser("summary", help="duration, distance, modes, faults, energy and data coverage")
-    info.add_argument("tlog", type=Path)
+    info.add_argument("tlog", type=Path, help=TLOG_HELP)
     info.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 

@@ -27,8 +27,8 @@ def _samples(logs) -> int:
 
 
 def test_a_real_time_sitl_tlog_exports_to_netcdf(tmp_path):
-    logs = tmp_path / "logs"
     with SitlProcess(tmp_path, "--ocean", OCEAN) as sitl:
+        logs = sitl.state_dir / "logs"
         deadline = time.monotonic() + 180.0
         while _samples(logs) < WANTED_SAMPLES and time.monotonic() < deadline:
             assert sitl.proc.poll() is None, sitl.log()
