@@ -9,7 +9,6 @@ Leaving Fault sends the ACS300 CLEAR_FAULTS once, before the next throttle order
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 
 import can
 
@@ -35,18 +34,9 @@ def rudder_order_frames(angle_rad: float) -> list[can.Message]:
 
 def throttle_frames(raw: int) -> list[can.Message]:
     """ACS300 velocity command (RUN or STANDBY) then the current command carrying the throttle."""
-    return [can.Message(arbitration_id=arbitration_id, is_extended_id=False, data=data, dlc=len(data))
-            for arbitration_id, data in _throttle_payloads(raw)]
-
-
-@lru_cache(maxsize=256)
-def _throttle_payloads(raw: int) -> tuple[tuple[int, bytes], ...]:
-    """The id and bytes of `throttle_frames`, encoded once per value (the orders go out at least once a
-    second, and `encode_custom` validates every signal each time)."""
     command = Acs300Command.RUN if raw != 0 else Acs300Command.STANDBY
-    frames = (encode_custom("ACS300_VEL_CMD", torque_feed_forward=0, velocity_command=0, command=int(command)),
-              encode_custom("ACS300_WR_PARAM", address=ACS300_PARAM_CURRENT_COMMAND, value=raw))
-    return tuple((frame.arbitration_id, bytes(frame.data)) for frame in frames)
+    return [encode_custom("ACS300_VEL_CMD", torque_feed_forward=0, velocity_command=0, command=int(command)),
+            encode_custom("ACS300_WR_PARAM", address=ACS300_PARAM_CURRENT_COMMAND, value=raw)]
 
 
 def drive_clear_faults_frame() -> can.Message:
@@ -74,7 +64,6 @@ class ActuatorOutput:
         self.rudder_sent_t = -math.inf
         self.throttle_sent_t = -math.inf
         self.clear_drive_faults = False
-        self._throttle_in, self._throttle_raw = math.nan, UNSENT  # throttle_raw of the last demand (asked every step)
 
     def request_drive_fault_clear(self) -> None:
         """Send CLEAR_FAULTS before the next throttle order (the operator left Fault through Manual)."""
@@ -96,9 +85,7 @@ class ActuatorOutput:
                 out.append(drive_clear_faults_frame())
                 self.clear_drive_faults = False
                 self.throttle_counts = UNSENT
-            if throttle != self._throttle_in:
-                self._throttle_in, self._throttle_raw = throttle, throttle_raw(throttle)
-            raw = self._throttle_raw
+            raw = throttle_raw(throttle)
             if raw != self.throttle_counts or t - self.throttle_sent_t >= REFRESH_S:
                 out.extend(throttle_frames(raw))
                 self.throttle_counts, self.throttle_sent_t = raw, t

@@ -14,7 +14,8 @@ from dataclasses import dataclass
 
 import can
 
-from canbus.bus import CanBusUnavailable, open_bus_from_config
+from autopilot.shell import open_bus_from_config
+from canbus.bus import CanBusUnavailable
 
 LISTEN_S = 2.0
 

@@ -118,6 +118,18 @@ class AutopilotShell:
         return self.timing
 
 
+def open_bus_from_config(cfg) -> can.BusABC:
+    """The bus named by the configuration's [can] section ([sitl] host/port/channel for socketcand)."""
+    from canbus.bus import open_bus
+
+    can_cfg = cfg.section("can")
+    interface = can_cfg["interface"]
+    if interface == "socketcand":
+        sitl = cfg.section("sitl")
+        return open_bus("socketcand", sitl["can_hub_channel"], host=sitl["can_hub_host"], port=sitl["can_hub_port"])
+    return open_bus(interface, can_cfg["channel"], bitrate=can_cfg["bitrate"])
+
+
 async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None, clock: Clock | None = None) -> TimingStats:
     """Run the autopilot service described by `cfg` (a `seaslug.config.Config`) until `stop` is set,
     on `clock` (the wall clock unless given)."""
@@ -126,7 +138,6 @@ async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None, clock: 
     from autopilot.mavlink import MavlinkServices
     from autopilot.params import ParameterStore
     from autopilot.persistence import MissionFile, MissionKeeper
-    from canbus.bus import open_bus_from_config
     from gcs_bridge.link import MavlinkLink
 
     clock = clock or Clock()

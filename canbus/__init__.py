@@ -6,7 +6,7 @@
 - `canbus.fast_packet`: fast-packet framing with named rejections
 - `canbus.frames`  : BusDecoder, one never-raising decoder for every frame on the bus
 - `canbus.nodes`   : node ids and status/error bitfields
-- `canbus.bus`     : open_bus / open_bus_from_config (any python-can interface)
+- `canbus.bus`     : open_bus (any python-can interface, by interface and channel)
 - `canbus.hub`     : loopback socketcand-protocol hub for SITL (serve_hub, HubThread)
 Submodules are imported explicitly so that e.g. the hub does not load the NMEA 2000 database.
 """

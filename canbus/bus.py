@@ -1,7 +1,7 @@
 """Opening the SeaSlug CAN bus through any python-can interface.
 
-Field: `socketcan` on `can0` (the [can] section). SITL: `socketcand` against the loopback hub
-(`seaslug can-hub`, host/port/channel from the [sitl] section).
+Field: `socketcan` on `can0`. SITL: `socketcand` against the loopback hub (`seaslug can-hub`). The
+caller names the interface and channel, as `can.Bus` takes them; this package reads no configuration.
 """
 from __future__ import annotations
 
@@ -11,8 +11,6 @@ import socket
 from pathlib import Path
 
 import can
-
-from seaslug.config import Config
 
 
 # python-can's socketcand client logs a WARNING for every TCP read that ends mid-frame, which is normal
@@ -86,13 +84,3 @@ def _check_listening(host: str, port: int) -> None:
         raise CanBusUnavailable(
             f"no CAN hub listening on {host}:{port} ({exc.strerror or exc}); start it with `seaslug can-hub`"
         ) from exc
-
-
-def open_bus_from_config(cfg: Config) -> can.BusABC:
-    """The bus named by the configuration's [can] section ([sitl] host/port/channel for socketcand)."""
-    can_cfg = cfg.section("can")
-    interface = can_cfg["interface"]
-    if interface == "socketcand":
-        sitl = cfg.section("sitl")
-        return open_bus("socketcand", sitl["can_hub_channel"], host=sitl["can_hub_host"], port=sitl["can_hub_port"])
-    return open_bus(interface, can_cfg["channel"], bitrate=can_cfg["bitrate"])

@@ -6,6 +6,7 @@ encodes to that sentinel, so an invalid reading can never be mistaken for a meas
 """
 from __future__ import annotations
 
+import math
 from functools import cache
 from importlib import resources
 
@@ -47,44 +48,79 @@ def _sentinels(name: str) -> dict[str, int]:
     }
 
 
-def _raw(message, signal_name: str, value: float | int) -> int | float:
-    return message.get_signal_by_name(signal_name).conversion.scaled_to_raw(value)
-
-
 def message_names() -> list[str]:
     return [message.name for message in database().messages]
 
 
+class CustomEncoder:
+    """The one encoder of a DBC message, signal values in SI; the message and its signals are looked up once.
+
+    Strict (the default): every signal required, None sends the signal's "not available" value, and a
+    value outside the DBC range, NaN, or one that would read as "not available" is refused with
+    CanEncodeError. `saturate=True` is for emulated sensors: a value beyond what the field can carry
+    pegs at the field's limit, as a real sensor's reading does; it does not wrap.
+    """
+
+    def __init__(self, name: str) -> None:
+        try:
+            self._message = database().get_message_by_name(name)
+        except KeyError:
+            raise CanEncodeError(f"unknown custom frame {name!r}") from None
+        self.name = name
+        self.frame_id = self._message.frame_id
+        self.length = self._message.length
+        self._names = frozenset(self._message.signal_tree)
+        self._sentinels = _sentinels(name)
+        self._fields = [(s.name, s.conversion, *_field_limits(s)) for s in self._message.signals]
+
+    def payload(self, signals: dict[str, float | int | None], saturate: bool = False) -> bytes:
+        if signals.keys() != self._names:
+            missing, unknown = sorted(self._names - set(signals)), sorted(set(signals) - self._names)
+            raise CanEncodeError(f"{self.name}: missing signals {missing}, unknown signals {unknown}")
+        raw: dict[str, int | float] = {}
+        for signal_name, conversion, low, high in self._fields:
+            value = signals[signal_name]
+            if value is None:
+                if signal_name not in self._sentinels:
+                    raise CanEncodeError(f"{self.name}.{signal_name} has no 'not available' value; None cannot be sent")
+                raw[signal_name] = self._sentinels[signal_name]
+                continue
+            if math.isnan(value):
+                raise CanEncodeError(f"{self.name}.{signal_name} is NaN")
+            counts = conversion.numeric_scaled_to_raw(value)
+            if saturate:
+                counts = low if counts < low else high if counts > high else counts
+            elif self._sentinels.get(signal_name) == counts:
+                raise CanEncodeError(f"{self.name}.{signal_name} = {value} would be read as 'not available'; send None")
+            raw[signal_name] = counts
+        try:
+            return self._message.encode(raw, scaling=False, padding=False, strict=not saturate)
+        except (cantools.database.EncodeError, ValueError, OverflowError) as exc:
+            raise CanEncodeError(f"{self.name}: {exc}") from exc
+
+    def frame(self, signals: dict[str, float | int | None], saturate: bool = False, timestamp: float = 0.0) -> can.Message:
+        return can.Message(timestamp=timestamp, arbitration_id=self.frame_id, is_extended_id=False,
+                           data=self.payload(signals, saturate), dlc=self.length)
+
+
+def _field_limits(signal) -> tuple[float, float]:
+    """The raw values a signal's bits can carry (any float for an IEEE float signal)."""
+    if signal.conversion.is_float:
+        return -math.inf, math.inf
+    if signal.is_signed:
+        return -(1 << (signal.length - 1)), (1 << (signal.length - 1)) - 1
+    return 0, (1 << signal.length) - 1
+
+
+@cache
+def custom_encoder(name: str) -> CustomEncoder:
+    """The shared `CustomEncoder` of the frame `name` (CanEncodeError for an unknown name)."""
+    return CustomEncoder(name)
+
+
 def encode_custom(name: str, **signals: float | int | None) -> can.Message:
     """Build the standard-id frame `name` from SI signal values (every signal of the frame is required)."""
-    try:
-        message = database().get_message_by_name(name)
-    except KeyError:
-        raise CanEncodeError(f"unknown custom frame {name!r}") from None
-    missing = sorted(set(message.signal_tree) - set(signals))
-    unknown = sorted(set(signals) - set(message.signal_tree))
-    if missing or unknown:
-        raise CanEncodeError(f"{name}: missing signals {missing}, unknown signals {unknown}")
-    sentinels = _sentinels(name)
-    values: dict[str, float | int] = {}
-    for signal_name, value in signals.items():
-        if value is None:
-            if signal_name not in sentinels:
-                raise CanEncodeError(f"{name}.{signal_name} has no 'not available' value; None cannot be sent")
-            # The sentinel is a raw value; hand cantools its physical equivalent.
-            conversion = message.get_signal_by_name(signal_name).conversion
-            values[signal_name] = conversion.raw_to_scaled(sentinels[signal_name], decode_choices=False)
-        elif value != value:  # NaN
-            raise CanEncodeError(f"{name}.{signal_name} is NaN")
-        elif signal_name in sentinels and _raw(message, signal_name, value) == sentinels[signal_name]:
-            raise CanEncodeError(f"{name}.{signal_name} = {value} would be read as 'not available'; send None")
-        else:
-            values[signal_name] = value
-    try:
-        data = message.encode(values, scaling=True, padding=False, strict=True)
-    except (cantools.database.EncodeError, ValueError, OverflowError) as exc:
-        raise CanEncodeError(f"{name}: {exc}") from exc
-    return can.Message(arbitration_id=message.frame_id, is_extended_id=False, data=data, dlc=message.length)
+    return custom_encoder(name).frame(signals)
 
 
 @cache

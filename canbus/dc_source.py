@@ -1,6 +1,6 @@
 """PGN 127173 DC source status (absent from canboat): a 21-byte fast packet, little-endian.
 
-Layout (firmware_facts 2, solar charger -> primary): [0] SID, [1] DC source id, [2-5] voltage int32 mV,
+Layout (the 2015 firmware's, solar charger -> primary): [0] SID, [1] DC source id, [2-5] voltage int32 mV,
 [6-9] current int32 mA, [10-20] reserved (0xFF). Signed all-ones-but-sign (0x7FFFFFFF) means not
 available; a 0xFF SID means not available too. The primary keeps only source 21 (solar array 1).
 """

@@ -8,18 +8,16 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Callable, Iterable
-from functools import cache
 from typing import NamedTuple
 
 import can
 
 from canbus.custom import CanDecodeError, decode_custom
-from canbus.n2k import SUPPORTED_PGNS, N2kReceiver, pgn_name
+from canbus.n2k import SUPPORTED_PGNS, N2kReceiver
 
 
 class Decoded(NamedTuple):
-    """One decoded frame or PGN, immutable (a named tuple: built about 200 times per simulated second,
-    where a frozen dataclass costs a guarded attribute write per field)."""
+    """One decoded frame or PGN."""
 
     name: str
     can_id: int
@@ -32,12 +30,6 @@ class Decoded(NamedTuple):
 
 
 RejectionCallback = Callable[[can.Message, str], None]
-_new_decoded = tuple.__new__
-
-
-@cache
-def _n2k_name(pgn: int) -> str:
-    return f"PGN{pgn}"
 
 
 class BusDecoder:
@@ -54,7 +46,6 @@ class BusDecoder:
         self.rejected: Counter[str] = Counter()
 
     def decode(self, msg: can.Message) -> Decoded | None:
-        # Decoded is built with tuple.__new__, as its own _make does: its generated __new__ is a Python call.
         try:
             if msg.is_error_frame:
                 return self._reject(msg, "error_frame")
@@ -65,16 +56,14 @@ class BusDecoder:
                     name, fields = decode_custom(msg)
                 except CanDecodeError as exc:
                     return self._reject(msg, exc.reason)
-                return _new_decoded(Decoded, (name, msg.arbitration_id, None, fields.get("node_id"), fields,
-                                              msg.timestamp, None, None))
-            found = self._n2k.feed_fields(msg)
+                return Decoded(name, msg.arbitration_id, None, fields.get("node_id"), fields, msg.timestamp)
+            found = self._n2k.feed(msg)
             if self._n2k.last_rejection is not None:
                 self._reject(msg, self._n2k.last_rejection)
             if found is None:
                 return None
-            pgn, source, priority, _destination, fields = found
-            return _new_decoded(Decoded, (_n2k_name(pgn), msg.arbitration_id, pgn, source, fields, msg.timestamp,
-                                          priority, pgn_name(pgn)))
+            return Decoded(f"PGN{found.pgn}", msg.arbitration_id, found.pgn, found.source, found.fields,
+                           msg.timestamp, found.priority, found.name)
         except Exception:  # noqa: BLE001 - the bus must never take the autopilot down
             self._reject(msg, "internal_error")
             return None

@@ -16,10 +16,7 @@ from dataclasses import dataclass, field
 from functools import cache
 
 import can
-from nmea2000 import NMEA2000Field, NMEA2000Message, backend, create_encoder
-from nmea2000._canboat import (DecodeError, EncodeError, MessageCodec, Raw, can_id_compose, can_id_decompose,
-                               fast_packet_fragment)
-from nmea2000.consts import FieldTypes
+from nmea2000 import NMEA2000Decoder, NMEA2000Field, NMEA2000Message, backend, create_encoder
 from nmea2000.input_formats import N2KFormat
 
 from canbus import dc_source
@@ -29,7 +26,7 @@ SUPPORTED_PGNS: tuple[int, ...] = (
     126992, 127173, 127245, 127508, 128259, 128267, 129025, 129026, 129029, 129539, 130306, 130310, 130311,
 )
 
-# Firmware priorities (firmware_facts 1.3) where it sends the PGN; NMEA 2000 defaults for the rest.
+# The 2015 firmware's priorities where it sends the PGN; NMEA 2000 defaults for the rest.
 DEFAULT_PRIORITY: dict[int, int] = {
     126992: 3, 127173: dc_source.DEFAULT_PRIORITY, 127245: 2, 127508: 3, 128259: 3, 128267: 3,
     129025: 2, 129026: 2, 129029: 3, 129539: 2, 130306: 2, 130310: 5, 130311: 2,
@@ -97,20 +94,14 @@ def _check_header(pgn: int, source: int, priority: int, destination: int) -> Non
         raise N2kEncodeError(f"PGN {pgn} is not one SeaSlug uses {SUPPORTED_PGNS}")
 
 
-# Module-wide codecs: the encoder and the 127173 counter only hold the rolling fast-packet sequence id.
+# Module-wide: the encoder and the 127173 counter only hold the rolling fast-packet sequence id.
 _encoder = create_encoder(N2KFormat.PYTHON_CAN, units="si")
 _dc_source_sequences = itertools.cycle(range(8))
-_PLAIN_NUMBERS = (float, int)  # exact types: bool, numpy scalars and labels take the library's message path
 
 
 class PgnEncoder:
-    """Encoder of one PGN from one source: header, field set and field types checked once.
-
-    Plain float/int values go straight to canboat's `Database.encode` (no message objects, no clock
-    read); anything else, and any value canboat refuses, takes nmea2000's message path, which gives the
-    reference result or refusal. Both share the module's fast-packet sequence counter, so frames are
-    byte for byte those of `encode_pgn`.
-    """
+    """Encoder of one PGN from one source: header, field set and field types checked once; the frames
+    come from nmea2000's python-can encoder (canboat's database)."""
 
     def __init__(self, pgn: int, source: int, priority: int | None = None, destination: int = BROADCAST) -> None:
         self.pgn = pgn
@@ -122,62 +113,23 @@ class PgnEncoder:
         if pgn == dc_source.PGN:
             return
         definition = _definition(pgn)
-        self._types = {f.id: f.field_type for f in definition.fields}
-        self._lookups = frozenset(f for f, kind in self._types.items() if kind in _LOOKUP_TYPES)
+        self._lookups = frozenset(f.id for f in definition.fields if f.field_type in _LOOKUP_TYPES)
         self._name = definition.id
-        self._fast = bool(backend.is_fast_pgn(pgn))
-        self._arbitration_id = can_id_compose(self.priority, pgn, source, destination)
 
     def encode(self, fields: dict[str, float | int | str | None], timestamp: float = 0.0) -> list[can.Message]:
         """The frames of one PGN (several for a fast packet), stamped with `timestamp`."""
         if not self._field_ids.issuperset(fields):
             unknown = sorted(set(fields) - self._field_ids)
             raise N2kEncodeError(f"PGN {self.pgn} has no fields {unknown}; known: {field_ids(self.pgn)}")
-        if self.pgn != dc_source.PGN:
-            frames = self._encode_plain(fields, timestamp)
-            if frames is not None:
-                return frames
-            frames = self._encode_via_message(fields)
-        else:
+        if self.pgn == dc_source.PGN:
             frames = _encode_dc_source(fields, self.source, self.priority, self.destination)
+        else:
+            frames = self._encode_message(fields)
         for frame in frames:
             frame.timestamp = timestamp  # the sender (or lockstep caller) stamps frames, not the codec
         return frames
 
-    def _encode_plain(self, fields, timestamp: float) -> list[can.Message] | None:
-        values = {}
-        lookups = self._lookups
-        for field_id, value in fields.items():
-            if value is None:
-                continue
-            kind = type(value)
-            if kind is float:
-                if value != value:  # NaN: canboat writes "not available"
-                    continue
-                values[field_id] = value
-            elif kind is int:
-                if field_id in lookups:
-                    try:
-                        value = Raw(value)
-                    except OverflowError:
-                        return None  # not 64-bit wire bits: the message path gives its result or refusal
-                values[field_id] = value
-            else:
-                return None
-        try:
-            payload = backend.DATABASE.encode(self._name, values, src=self.source, dst=self.destination,
-                                              prio=self.priority)
-        except (ValueError, TypeError, OverflowError, EncodeError):
-            return None  # the message path words the refusal
-        if not self._fast:
-            return [can.Message(timestamp=timestamp, arbitration_id=self._arbitration_id, is_extended_id=True,
-                                is_rx=False, data=payload)]
-        chunks = fast_packet_fragment(_encoder.sequence_counter, payload)
-        _encoder.sequence_counter = (_encoder.sequence_counter + 1) % 8
-        return [can.Message(timestamp=timestamp, arbitration_id=self._arbitration_id, is_extended_id=True,
-                            is_rx=False, data=chunk) for chunk in chunks]
-
-    def _encode_via_message(self, fields) -> list[can.Message]:
+    def _encode_message(self, fields) -> list[can.Message]:
         message_fields = []
         for field_id, value in fields.items():
             if _is_missing(value):
@@ -233,46 +185,17 @@ class DecodedPgn:
     fields: dict[str, float | int | None] = field(default_factory=dict)
 
 
-def _codec_field(*spec):
-    """A field as the codec reports it: (id, name, description, unit, value, raw_value, quantity, type, key)."""
-    return spec
-
-
-# canboat field types as nmea2000's enum members, in tuples: membership is then an identity test in C,
-# where a dict or set would hash each member in Python.
-_RESERVED_FIELD_TYPES = tuple(member for member in FieldTypes if member.name in _RESERVED_TYPES)
-_RAW_VALUE_FIELD_TYPES = tuple(member for member in FieldTypes if member.name in _RAW_VALUE_TYPES)
-
-
-def _plain_fields(*, fields, **_header) -> dict[str, float | int | None]:
-    plain: dict[str, float | int | None] = {}
-    for f in fields:
-        field_type = f[7]
-        if field_type in _RESERVED_FIELD_TYPES:
-            continue
-        plain[f[0]] = f[5] if field_type in _RAW_VALUE_FIELD_TYPES else f[4]
-    return plain
-
-
-class _SiTemplates(dict):
-    """nmea2000's SI templates by canboat PGN id. The codec asks for one on every decode; a dict's own
-    lookup answers in C, where a Python callable would run a frame each time."""
-
-    def __missing__(self, pgn_id: str):
-        template = self[pgn_id] = backend._template(pgn_id, "si")
-        return template
-
-
-# nmea2000's own codec and canboat templates, handed plain callables instead of its message classes: the
-# same decode, without building an NMEA2000Message and its NMEA2000Fields only to read two attributes.
-_plain_codec = MessageCodec(_SiTemplates().__getitem__, _codec_field, _plain_fields, "si")
+def _plain_fields(message: NMEA2000Message) -> dict[str, float | int | None]:
+    """Decoded fields by id: lookups, times and dates as raw numbers, reserved fields left out."""
+    return {f.id: f.raw_value if f.type.name in _RAW_VALUE_TYPES else f.value
+            for f in message.fields if f.type.name not in _RESERVED_TYPES}
 
 
 class N2kReceiver:
     """Turns received 29-bit frames into complete PGNs; stateful because of fast packets.
 
-    `feed` returns None while a fast packet is incomplete and for any frame it refuses; after each call
-    `last_rejection` names why the frame (or a packet it completed or broke) was refused, else None.
+    `feed` returns None while a fast packet is incomplete and for any frame it refuses; after each
+    call `last_rejection` names why the frame (or a packet it completed or broke) was refused, else None.
     """
 
     def __init__(self, pgns: Iterable[int] = SUPPORTED_PGNS) -> None:
@@ -282,20 +205,11 @@ class N2kReceiver:
         self.last_rejection: str | None = None
 
     def feed(self, msg: can.Message) -> DecodedPgn | None:
-        found = self.feed_fields(msg)
-        if found is None:
-            return None
-        pgn, source, priority, destination, fields = found
-        return DecodedPgn(pgn=pgn, name=pgn_name(pgn), source=source, priority=priority,
-                          destination=destination, fields=fields)
-
-    def feed_fields(self, msg: can.Message) -> tuple[int, int, int, int, dict[str, float | int | None]] | None:
-        """`feed` for a caller that wraps the result itself: (pgn, source, priority, destination, fields)."""
+        """One frame in; the PGN when this frame completes one, else None."""
         self.last_rejection = None
         if not msg.is_extended_id:
             return self._reject("not_extended_id")
-        # nmea2000's header split (NMEA2000Decoder.extract_header is this C call in a Python wrapper)
-        priority, pgn, source, destination = can_id_decompose(msg.arbitration_id & 0x1FFFFFFF)
+        pgn, source, destination, priority = NMEA2000Decoder.extract_header(msg.arbitration_id)
         if pgn not in self.pgns:
             return self._reject("unsupported_pgn")
         data = bytes(msg.data)
@@ -312,7 +226,8 @@ class N2kReceiver:
         fields = self._decode_payload(pgn, payload, source, destination, priority)
         if fields is None:
             return self._reject("undecodable_payload")
-        return pgn, source, priority, destination, fields
+        return DecodedPgn(pgn=pgn, name=pgn_name(pgn), source=source, priority=priority, destination=destination,
+                          fields=fields)
 
     def _reject(self, reason: str) -> None:
         self.last_rejection = reason
@@ -325,7 +240,5 @@ class N2kReceiver:
                 return dc_source.decode_payload(payload)
             except dc_source.DcSourceError:
                 return None
-        try:
-            return _plain_codec.decode(pgn, payload, source, destination, priority)
-        except DecodeError:
-            return None
+        message = backend.decode(pgn, payload, source, destination, priority, units="si")
+        return None if message is None else _plain_fields(message)

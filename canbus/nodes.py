@@ -1,7 +1,7 @@
 """CAN node ids and the per-node status/error bitfields of NODE_STATUS (0x090), plus ACS300 bits.
 
 Values are the firmware's (`Node.h`, `PrimaryNode.h`, `RudderNode.h`, `RcNode.h`, `HilNode.h`,
-`ImuNode.h`, `Acs300.h`); see firmware_facts 1.2, 3.1 and 3.2.
+`ImuNode.h`, `Acs300.h`).
 """
 from __future__ import annotations
 

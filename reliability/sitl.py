@@ -5,9 +5,7 @@ once and `copy.deepcopy` the result for every scenario.
 from __future__ import annotations
 
 import copy
-import copyreg
 import math
-import struct
 
 from autopilot.api import Mode
 from autopilot.core import AutopilotCore
@@ -34,11 +32,6 @@ def lawnmower(legs: int = 4, length_m: float = 200.0, spacing_m: float = 40.0) -
         north = (30.0, 30.0 + length_m) if leg % 2 == 0 else (30.0 + length_m, 30.0)
         points += [offset(north[0], leg * spacing_m), offset(north[1], leg * spacing_m)]
     return points
-
-
-# The plant's precompiled frame layouts hold struct.Struct objects, which copy cannot clone by itself;
-# rebuilt from their format they are identical (and immutable).
-copyreg.pickle(struct.Struct, lambda compiled: (struct.Struct, (compiled.format,)))
 
 
 def fork(lockstep: Lockstep) -> Lockstep:

@@ -109,6 +109,9 @@ class Plant:
         self.hil = HilNode(self)
         self.garbage = GarbageSource(self.rng("garbage"))
         self.presence = Presence()
+        # The nodes after the GPS in the order they send within a tick, with the fault that silences each.
+        self._other_nodes = ((self.imu, None), (self.dst800, Fault.DST800_OUTAGE), (self.wso100, Fault.WSO100_OUTAGE),
+                             (self.rudder_node, None), (self.acs300, None), (self.power_node, Fault.POWER_OUTAGE))
         self.decoder = BusDecoder()
         self.faults: dict[Fault, dict[str, float]] = {}
         self._tick: int | None = None
@@ -202,22 +205,11 @@ class Plant:
             self.power = self.power_model.step(t, v.water_speed_mps, self.rudder_node.power_state, solar_w)
         new_solution = self.gps.solution_schedule.pattern[phase] and self.gps.update_solution(tick, t)
 
-        # Each node is looked at only on the ticks where one of its schedules is due. (`faults and`: an
-        # enum key is hashed in Python, and there are usually no faults to look up.)
-        if self.gps.busy[phase] and "gps200" in emulated and not (faults and Fault.GPS_OUTAGE in faults):
+        if self.gps.busy[phase] and "gps200" in emulated and Fault.GPS_OUTAGE not in faults:
             self.gps.emit(tick, t, out, new_solution)
-        if self.imu.busy[phase] and "imu" in emulated:
-            self.imu.emit(tick, t, out)
-        if self.dst800.busy[phase] and "dst800" in emulated and not (faults and Fault.DST800_OUTAGE in faults):
-            self.dst800.emit(tick, t, out)
-        if self.wso100.busy[phase] and "wso100" in emulated and not (faults and Fault.WSO100_OUTAGE in faults):
-            self.wso100.emit(tick, t, out)
-        if self.rudder_node.busy[phase] and "rudder" in emulated:
-            self.rudder_node.emit(tick, t, out)
-        if self.acs300.busy[phase] and "acs300" in emulated:
-            self.acs300.emit(tick, t, out)
-        if self.power_node.busy[phase] and "power" in emulated and not (faults and Fault.POWER_OUTAGE in faults):
-            self.power_node.emit(tick, t, out)
+        for node, outage in self._other_nodes:   # each looked at only on ticks where a schedule of it is due
+            if node.busy[phase] and node.key in emulated and outage not in faults:
+                node.emit(tick, t, out)
         if "rc" in emulated:
             first_rc = len(out)
             self.rc.emit(tick, t, out)
@@ -226,7 +218,7 @@ class Plant:
                     self._apply_command(msg)
         if self.hil.busy[phase]:
             self.hil.emit(tick, t, out)
-        if faults and Fault.CAN_GARBAGE in faults and self.garbage.busy[phase]:
+        if Fault.CAN_GARBAGE in faults and self.garbage.busy[phase]:
             self.garbage.emit(tick, t, out)
 
     # --- truth -------------------------------------------------------------------------------------

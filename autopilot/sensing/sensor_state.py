@@ -1,7 +1,7 @@
 """The latest value of every sensor on the bus, each with the time it arrived, and subsystem health.
 
 `SensorState.apply(t, decoded)` takes one `canbus.frames.Decoded`; nothing here decodes bytes.
-Health follows firmware_facts §3.3: a subsystem is *enabled* while any of its frames arrived within
+Health follows the 2015 firmware: a subsystem is *enabled* while any of its frames arrived within
 SENSOR_TIMEOUT and *active* while valid data did (for the rudder: calibrated, not calibrating, no
 error; for the propeller drive: heartbeats and not booting; for the RC node: in manual override).
 """
@@ -112,14 +112,11 @@ class SensorState:
 
     def apply_frames(self, t: float, frames: Iterable[can.Message],
                      decode: Callable[[can.Message], Decoded | None]) -> None:
-        """`apply` each frame that `decode` turns into a `Decoded`, in one loop (a call less per frame)."""
-        handlers = _HANDLERS
+        """`apply` each frame that `decode` turns into a `Decoded` (refused frames are the decoder's to count)."""
         for msg in frames:
             decoded = decode(msg)
             if decoded is not None:
-                handler = handlers.get(decoded.name)
-                if handler is not None:
-                    handler(self, t, decoded)
+                self.apply(t, decoded)
 
     def _seen(self, name: str, t: float, valid: bool) -> None:
         self.last_seen[name] = t
@@ -144,14 +141,14 @@ class SensorState:
         self.gnss_mode = -1 if mode is None else int(mode)
         self.hdop = _num(d.fields.get("hdop"))
         self.gps_dop_t = t
-        self._seen("gps", t, self.gnss_mode in (GNSS_MODE_2D, GNSS_MODE_3D) and self.hdop == self.hdop)
+        self._seen("gps", t, self.gnss_mode in (GNSS_MODE_2D, GNSS_MODE_3D) and not math.isnan(self.hdop))
 
     def _position(self, t: float, d: Decoded) -> None:
         lat, lon = d.fields.get("latitude"), d.fields.get("longitude")
         valid = lat is not None and lon is not None and self.gnss_mode in (GNSS_MODE_2D, GNSS_MODE_3D)
         self._seen("gps", t, valid)
         if valid:
-            # The GPS200 sends 4 Hz data at 5 Hz, so a repeat is usually stale (firmware_facts §2).
+            # The GPS200 sends 4 Hz data at 5 Hz, so a repeat is usually stale.
             self.gps_fix_repeat = lat == self.lat_deg and lon == self.lon_deg
             self.lat_deg, self.lon_deg = float(lat), float(lon)
             self.gps_fix_t = t
@@ -228,7 +225,7 @@ class SensorState:
             self.air_temp_c = float(air) - KELVIN
         if pressure is not None:
             self.air_pressure_pa = float(pressure)
-        self._seen("dst800", t, False)  # counts as enabled, not active (firmware_facts §2, 130310)
+        self._seen("dst800", t, False)  # counts as enabled, not active: the firmware reads only 130310 temperature
 
     def _rudder(self, t: float, d: Decoded) -> None:
         if d.source == _RUDDER_NODE:

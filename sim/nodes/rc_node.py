@@ -1,6 +1,6 @@
 """The simulated hand-held transmitter and the RC CANode that turns it into actuator frames.
 
-As in thesis §2.5.2 / firmware_facts 3.4: with the transmitter on and its switch in manual the node
+As in thesis §2.5.2 and the 2015 firmware: with the transmitter on and its switch in manual the node
 commands the rudder (127245 angle order from node 3) and the ACS300 (0x300 + 0x301) directly, on every
 change and on entering manual. Rudder stick -> +-450 (0.1 deg) with an 8 % centre deadband, a 10-tap
 moving average and the primary's 9-bin hysteresis; throttle -> -700..+1000 with a +-43 deadband.

@@ -103,19 +103,6 @@ def test_actuator_send_policy_change_threshold_and_refresh():
     assert len(out) == 3
 
 
-def test_sensor_decoder_memo_returns_the_same_values_and_still_counts_refusals():
-    import can
-    from autopilot.sensing.decoding import SensorDecoder
-    decoder = SensorDecoder()
-    frame = bf.prop(120)[0]
-    first, again = decoder.decode(frame), decoder.decode(bf.prop(120)[0])
-    assert again is first and first.fields["data_a"] == 120
-    assert decoder.decode(bf.prop(130)[0]).fields["data_a"] == 130
-    short = can.Message(arbitration_id=frame.arbitration_id, is_extended_id=False, data=b"\x00")
-    assert decoder.decode(short) is None and decoder.decode(short) is None
-    assert decoder.rejected["wrong_dlc"] == 2
-
-
 def test_throttle_orders_follow_each_changed_demand():
     output, out = ActuatorOutput(), []
     sent = []

@@ -1,4 +1,4 @@
-"""Golden vectors for the custom 11-bit frames, written byte by byte from firmware_facts 1.1-1.2."""
+"""Golden vectors for the custom 11-bit frames, written byte by byte from the 2015 firmware's layouts."""
 import math
 
 import can

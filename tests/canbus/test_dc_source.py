@@ -1,4 +1,4 @@
-"""PGN 127173 DC source status (not in canboat): golden frames from the firmware_facts 2 layout."""
+"""PGN 127173 DC source status (not in canboat): golden frames from the 2015 firmware's layout."""
 import can
 import pytest
 from nmea2000 import _canboat

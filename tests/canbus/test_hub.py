@@ -12,7 +12,8 @@ import time
 import can
 import pytest
 
-from canbus.bus import CanBusUnavailable, open_bus, open_bus_from_config
+from autopilot.shell import open_bus_from_config
+from canbus.bus import CanBusUnavailable, open_bus
 from canbus.hub import HubThread
 from seaslug.config import load_config
 

@@ -1,4 +1,4 @@
-"""Golden vectors for the NMEA 2000 PGNs, written byte by byte from firmware_facts 1.3/2 and canboat's
+"""Golden vectors for the NMEA 2000 PGNs, written byte by byte from the 2015 firmware's layouts and canboat's
 field layout (all fields little-endian). Reserved bits are written as canboat writes them: all ones."""
 import can
 import pytest

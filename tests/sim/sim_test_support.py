@@ -69,7 +69,7 @@ class Run:
 
 def ideal_l2plus_rudder(pn, pe, vn, ve, yaw_rate, water_speed, wp0, wp1, t_star=12.0, tan_intercept=1.0,
                         max_down_path=2.0, k_psi_dot=0.4, wheelbase=5.8789):
-    """The thesis' L2+ steering law (§4.4, firmware_facts 5) on perfect state: a yardstick for the sea
+    """The thesis' L2+ steering law (§4.4) on perfect state: a yardstick for the sea
     states, independent of the autopilot's estimator."""
     tn, te = wp1[0] - wp0[0], wp1[1] - wp0[1]
     norm = math.hypot(tn, te)

@@ -1,4 +1,4 @@
-"""A repeated reading reuses the last payload; any change, and every frame, is encoded as `encode_custom` does."""
+"""Repeated and changed readings, and every frame, are encoded as `encode_custom` does."""
 from canbus.custom import encode_custom
 from sim.frames import CustomFrame
 

@@ -30,14 +30,6 @@ def test_custom_frame_matches_encode_custom(name, data):
     assert (built.arbitration_id, built.is_extended_id, built.timestamp) == (expected.arbitration_id, False, 1.5)
 
 
-def test_layouts_are_compiled_where_the_dbc_allows():
-    compiled = {name for name in message_names()
-                if CustomFrame(name, **{s.name: 0 for s in database().get_message_by_name(name).signals})._compiled}
-    assert {"IMU_DATA", "ANG_VEL_DATA", "ACCEL_DATA", "GPS_POS_DATA", "GPS_VEL_DATA", "NODE_STATUS",
-            "ACS300_HEARTBEAT"} <= compiled
-    assert "RUDDER_DETAILS" not in compiled        # bit flags: cantools packs it
-
-
 def test_out_of_range_values_saturate():
     frame = CustomFrame("IMU_DATA", yaw=0.0, pitch=0.0, roll=0.0)
     data = frame.payload(yaw=100.0, pitch=-100.0, roll=0.0)
