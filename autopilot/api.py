@@ -289,7 +289,7 @@ class VehicleSnapshot:
     wind_direction_rad: float
     water_depth_m: float
     water_temp_c: float
-    # Added for the full telemetry set (issue 8); defaults keep older constructor calls valid.
+    # The full telemetry set; defaults let a caller that measures none of it leave it out.
     gps_unix_time_us: int = 0                # PGN 126992 date+time advanced to t; 0 until received
     gps_new_data: int = 0                    # SEASLUG_GPS_NEW_DATA bits of this step (1 pos, 2 vel, 4 DOP)
     active_leg: ActiveLeg | None = None      # None when not navigating

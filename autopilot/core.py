@@ -19,7 +19,7 @@ from autopilot.api import (
 from autopilot.estimation.extrapolation import PositionExtrapolator
 from autopilot.estimation.gps_filter import FixVerdict, GpsFixFilter
 from autopilot.estimation.imu_filter import LowPass, euler_rates, low_pass_alpha
-from autopilot.estimation.lever_arm import LeverArm
+from autopilot.estimation.lever_arm import antenna_offset_ne, induced_velocity_ne
 from autopilot.estimation.local_frame import LocalFrame
 from autopilot.guidance.l2plus import aim_point, lateral_acceleration
 from autopilot.guidance.corner_plan import LEG_MARGIN_M, CornerManoeuvre, corner_plan
@@ -36,8 +36,11 @@ from autopilot.mission.store import (
 from autopilot.modes.behaviours import NEUTRAL, Demand, make_modes
 from autopilot.params import ParameterStore
 from autopilot.sensing.battery import ACTUATOR_BANK
-from autopilot.sensing.decoding import SensorDecoder
 from autopilot.sensing.sensor_state import GNSS_MODE_2D, GNSS_MODE_3D, NEVER, SUBSYSTEMS, SensorState
+from canbus.frames import BusDecoder
+from mavlink_dialect.enums import (MAV_SEVERITY_CRITICAL as SEVERITY_CRITICAL, MAV_SEVERITY_EMERGENCY as SEVERITY_EMERGENCY,
+                                   MAV_SEVERITY_INFO as SEVERITY_INFO, MAV_SEVERITY_NOTICE as SEVERITY_NOTICE,
+                                   MAV_SEVERITY_WARNING as SEVERITY_WARNING)
 
 NOMINAL_DT = 0.01
 # Fault triggers are evaluated at 20 Hz (all their thresholds are >= 0.5 s; an e-stop request acts at
@@ -52,7 +55,6 @@ CORNER_MAX_COURSE_OFFSET = math.radians(15.0)
 STATION_DRIFT_FACTOR = 2.0   # Guided keeps station within this many WP_SWITCH_DIST of its point
 _MISSION_UNDER_WAY = frozenset({MissionState.ACTIVE, MissionState.PAUSED, MissionState.COMPLETE})
 _OUTLIERS = frozenset({FixVerdict.SLEW, FixVerdict.ZERO, FixVerdict.OUT_OF_RANGE})
-SEVERITY_EMERGENCY, SEVERITY_CRITICAL, SEVERITY_WARNING, SEVERITY_NOTICE, SEVERITY_INFO = 0, 2, 4, 5, 6
 # GCS_LOSS_ACTION values (params.py)
 LINK_LOSS_CARRY_ON, LINK_LOSS_FAULT, LINK_LOSS_HOLD, LINK_LOSS_RETURN = 0, 1, 2, 3
 WAITING_FOR_GPS = "waiting for GPS"
@@ -71,7 +73,7 @@ class _Gains:
         g = params.get
         self.wheelbase = g("WHEELBASE")
         self.lever_arm = g("LEVER_ARM_EN") >= 0.5
-        self.antenna = LeverArm(g("GPS_OFFSET_X"), g("GPS_OFFSET_Y"))
+        self.antenna_x, self.antenna_y = g("GPS_OFFSET_X"), g("GPS_OFFSET_Y")
         self.imu_cutoff = g("IMU_LPF_HZ")
         self.t_star, self.m_star = g("L2_TSTAR"), g("L2_MSTAR")
         self.tan_intercept = math.tan(math.radians(g("L2_INTERCEPT")))
@@ -110,7 +112,7 @@ class AutopilotCore:
         self._refresh_gains()
         self.mission = Mission(mission_capacity, min_spacing=lambda: self.params.get("WP_SWITCH_DIST"),
                                guard=self._mission_change_guard, max_speed=lambda: self.params.get("SPD_MAX"))
-        self.decoder = SensorDecoder()
+        self.decoder = BusDecoder()
         self.sensors = SensorState()
         self.extrapolator = PositionExtrapolator()
         self.yaw_rate_filter = LowPass()
@@ -153,9 +155,9 @@ class AutopilotCore:
         self.corner: CornerManoeuvre | None = None  # a planned corner being flown (corner_plan.py)
         self.rudder_cmd: float | None = None
         self.throttle_cmd: float | None = None
-        self.speed_setpoint = math.nan
+        self.speed_setpoint: float | None = None              # m/s; None: the mission throttle, fixed
         self.speed_over_ground = False
-        self.mission_throttle_override = math.nan
+        self.mission_throttle_override: float | None = None   # a mission item's throttle, replacing the parameter's
         self.return_leg: tuple[float, float, float, float] | None = None
         self.goto_target: tuple[float, float] | None = None
         self.goto_origin = (math.nan, math.nan)
@@ -182,7 +184,7 @@ class AutopilotCore:
         dt = MAX_DT if dt > MAX_DT else (0.0 if dt < 0.0 else dt)
         self.t, self._started = t, True
         revision = getattr(self.params, "revision", None)
-        if revision is None or revision != self._gains_revision:  # the check is here: a call per step costs
+        if revision is None or revision != self._gains_revision:  # gains are copied only when a parameter changed
             self._refresh_gains()
         self.sensors.apply_frames(t, frames, self.decoder.decode)
         self._estimate(t, dt)
@@ -212,8 +214,8 @@ class AutopilotCore:
         s, g = self.sensors, self._g
         if s.imu_rates_new:
             s.imu_rates_new = False
-            roll = s.roll if s.roll == s.roll else 0.0
-            pitch = s.pitch if s.pitch == s.pitch else 0.0
+            roll = 0.0 if math.isnan(s.roll) else s.roll
+            pitch = 0.0 if math.isnan(s.pitch) else s.pitch
             self._yaw_rate_raw = euler_rates(s.rate_x, s.rate_y, s.rate_z, roll, pitch)[2]
         if self._yaw_rate_raw is not None and dt > 0.0:
             self.yaw_rate = self.yaw_rate_filter.update(self._yaw_rate_raw, low_pass_alpha(g.imu_cutoff, dt))
@@ -221,9 +223,9 @@ class AutopilotCore:
             s.gps_fix_new = False
             self._offer_fix(t, s.lat_deg, s.lon_deg, s.gnss_mode == GNSS_MODE_3D, s.gps_fix_repeat)
         vn, ve = s.gps_velocity_ne
-        heading = s.yaw if s.yaw == s.yaw else 0.0
+        heading = 0.0 if math.isnan(s.yaw) else s.yaw
         if g.lever_arm:
-            dvn, dve = g.antenna.induced_velocity_ne(heading, self.yaw_rate)
+            dvn, dve = induced_velocity_ne(heading, self.yaw_rate, g.antenna_x, g.antenna_y)
             vn, ve = vn - dvn, ve - dve
         self.v_north, self.v_east = vn, ve
         self.ground_speed = math.hypot(vn, ve)
@@ -233,7 +235,7 @@ class AutopilotCore:
         self.extrapolator.advance(dt, vn, ve)
         north, east = self.extrapolator.north, self.extrapolator.east
         if g.lever_arm:
-            dn, de = g.antenna.offset_ne(heading)
+            dn, de = antenna_offset_ne(heading, g.antenna_x, g.antenna_y)
             north, east = north - dn, east - de
         self.north, self.east = north, east
         self.position_fix = (self.gps_filter.ready and s.gnss_mode in (GNSS_MODE_2D, GNSS_MODE_3D)
@@ -270,8 +272,8 @@ class AutopilotCore:
         self.extrapolator.rebase(*self.frame.to_local(self.fix_lat, self.fix_lon))
         north, east = self.extrapolator.north, self.extrapolator.east
         if self._g.lever_arm:
-            heading = self.sensors.yaw if self.sensors.yaw == self.sensors.yaw else 0.0
-            dn, de = self._g.antenna.offset_ne(heading)
+            heading = 0.0 if math.isnan(self.sensors.yaw) else self.sensors.yaw
+            dn, de = antenna_offset_ne(heading, self._g.antenna_x, self._g.antenna_y)
             north, east = north - dn, east - de
         self.north, self.east = north, east
 
@@ -331,7 +333,7 @@ class AutopilotCore:
             text = "RC override: the RC transmitter drives the actuators"
         else:
             text = "RC released: the autopilot drives the actuators again"
-            self.output.forget()  # resend our orders at once (firmware_facts §3.5)
+            self.output.forget()  # resend our orders at once
         self._event(t, EventKind.RC_OVERRIDE, text, SEVERITY_WARNING, active=manual)
 
     # ------------------------------------------------------------------ what modes call (modes.Vehicle)
@@ -517,17 +519,17 @@ class AutopilotCore:
                 self.a_cmd = a_capture
         water = self.sensors.water_speed_mps
         rudder = rudder_command(self.a_cmd, self.yaw_rate, self.ground_speed,
-                                water if water == water else self.ground_speed,
+                                self.ground_speed if math.isnan(water) else water,
                                 g.wheelbase, g.k_yaw_rate, g.max_rudder)
         return Demand(rudder, self._throttle())
 
     def _throttle(self) -> float:
         g = self._g
-        if self.speed_setpoint == self.speed_setpoint:
+        if self.speed_setpoint is not None:
             measured = self.ground_speed if self.speed_over_ground else self.sensors.water_speed_mps
             return self.speed_controller.throttle(self.speed_setpoint, measured, NOMINAL_DT,
                                                   g.spd_kp, g.spd_ki, g.spd_ff)
-        if self.mission_throttle_override == self.mission_throttle_override:
+        if self.mission_throttle_override is not None:
             return self.mission_throttle_override
         return g.mission_throttle
 
@@ -560,8 +562,8 @@ class AutopilotCore:
         if self.home is not None:
             self._reorigin(*self.home)  # local frame and LOCAL_NED items are relative to home
         points = self._resolve_points(items)
-        self.speed_setpoint = math.nan
-        self.mission_throttle_override = math.nan
+        self.speed_setpoint = None
+        self.mission_throttle_override = None
         self.speed_controller.reset()
         self.capture_until = -math.inf
         self.corner = None
@@ -607,12 +609,12 @@ class AutopilotCore:
             self._set_speed_setpoint(item.param2, item.param1 == SPEED_TYPE_GROUND)
         if item.param3 != NO_CHANGE:
             self.mission_throttle_override = item.param3 / 100.0
-            self.speed_setpoint = math.nan
+            self.speed_setpoint = None
         self._event(t, EventKind.INFO, f"Mission item {item_number(item.seq)}: speed {item.param2:g} m/s, "
                     f"throttle {item.param3:g} %", SEVERITY_INFO, seq=item.seq)
 
     def _set_speed_setpoint(self, speed: float, ground: bool) -> None:
-        if not self.speed_setpoint == speed or self.speed_over_ground != ground:
+        if self.speed_setpoint != speed or self.speed_over_ground != ground:
             self.speed_controller.reset()
         self.speed_setpoint, self.speed_over_ground = speed, ground
 
@@ -657,7 +659,7 @@ class AutopilotCore:
             self.fault_reasons = ()
             self.estop_latched = False
             self.armed = True
-            self.output.request_drive_fault_clear()  # a stalled drive latches its fault (firmware_facts §1.2)
+            self.output.request_drive_fault_clear()  # a stalled drive latches its fault
         return result
 
     def start_mission(self, t: float, first_seq: int = 0, resume: bool = False) -> CommandResult:
@@ -730,8 +732,8 @@ class AutopilotCore:
         return CommandResult.ok()
 
     def set_speed(self, t: float, speed_mps: float, ground: bool = False) -> CommandResult:
-        if not isinstance(speed_mps, (int, float)) or speed_mps != speed_mps or speed_mps <= 0.0:
-            self.speed_setpoint = math.nan
+        if not isinstance(speed_mps, (int, float)) or math.isnan(speed_mps) or speed_mps <= 0.0:
+            self.speed_setpoint = None
             self._event(t, EventKind.INFO, "Speed control off: fixed mission throttle", SEVERITY_INFO)
             return CommandResult.ok()
         if not math.isfinite(speed_mps) or speed_mps > self._g.spd_max:
@@ -802,7 +804,7 @@ class AutopilotCore:
     def snapshot(self) -> VehicleSnapshot:
         s, t, g = self.sensors, self.t, self._g
         timeout = g.limits.sensor_timeout
-        if self.frame is not None and self.north == self.north:
+        if self.frame is not None and not math.isnan(self.north):
             lat, lon = self.frame.to_global(self.north, self.east)
         else:
             lat = lon = math.nan
@@ -811,7 +813,7 @@ class AutopilotCore:
         rates = (s.rate_x, s.rate_y, s.rate_z)
         batteries = (BatteryState("actuators", s.battery_v, s.battery_a,
                                   ACTUATOR_BANK.state_of_charge(s.battery_v, s.battery_a)),) \
-            if s.battery_v == s.battery_v else ()
+            if not math.isnan(s.battery_v) else ()
         return VehicleSnapshot(
             t=t, mode=self.mode.mode, actuators_enabled=self.armed and self.mode.actuators_live,
             fault_reasons=self.fault_reasons if self.mode.mode is Mode.FAULT else (),
@@ -825,7 +827,8 @@ class AutopilotCore:
             prop_rpm=s.prop_rpm, home=self.home, mission_current=self.sequencer.current_seq,
             mission_count=len(self.mission.items()), crosstrack_m=self.crosstrack,
             distance_to_waypoint_m=self.distance_to_wp, target_bearing_rad=self.target_bearing,
-            aim_point_ne=self.aim, lateral_accel_cmd=self.a_cmd, speed_setpoint_mps=self.speed_setpoint,
+            aim_point_ne=self.aim, lateral_accel_cmd=self.a_cmd,
+            speed_setpoint_mps=math.nan if self.speed_setpoint is None else self.speed_setpoint,
             health={name: SubsystemHealth(s.enabled(name, t, timeout), s.active(name, t, timeout))
                     for name in SUBSYSTEMS},
             batteries=batteries, wind_speed_mps=s.wind_speed_mps, wind_direction_rad=s.wind_dir_rad,

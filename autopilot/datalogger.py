@@ -46,15 +46,15 @@ from autopilot.api import MissionItem, VehicleSnapshot
 from autopilot.health.faults import PRIMARY_ERROR_BITS
 from canbus.nodes import PrimaryError
 from mavlink_dialect.modes import SeaSlugMode
+from mavlink_dialect.enums import MAV_PARAM_TYPE_REAL32
 
 log = logging.getLogger("seaslug.datalogger")
 
 LOGGER_COMPONENT_ID = 155        # MAV_COMP_ID_LOG
-FLUSH_INTERVAL_S = 1.0           # issue 6: readable after kill -9 up to at most the last second
+FLUSH_INTERVAL_S = 1.0           # readable after kill -9 up to at most the last second
 MAX_PENDING_BYTES = 8 * 1024 * 1024  # kept in memory while the disk refuses; older data is dropped
 DEFAULT_MAX_FILE_BYTES = 256 * 1024 * 1024
 CAN_EXTENDED_FLAG = 0x8000_0000  # MAVLink CAN_FRAME.id convention for 29-bit ids
-PARAM_TYPE_REAL32 = 9            # MAV_PARAM_TYPE_REAL32: every SeaSlug parameter travels as float
 DIRECTIONS = ("in", "out")
 NO_CURRENT_SEQ = 0xFFFF           # MISSION_CURRENT.seq of a restored mission without a current waypoint
 
@@ -239,7 +239,7 @@ class Datalogger:
             self._append(self._last_t, self._setup.pack(self._mav))
         known = list(self._params.items())  # restated first: each file says what it ran with
         for index, (name, value) in enumerate(known):
-            msg = self._mav.param_value_encode(name.encode("ascii"), value, PARAM_TYPE_REAL32, len(known), index)
+            msg = self._mav.param_value_encode(name.encode("ascii"), value, MAV_PARAM_TYPE_REAL32, len(known), index)
             self._append(self._last_t, msg.pack(self._mav))
 
     def _keep_unwritten(self, rest: bytes) -> None:
@@ -369,5 +369,5 @@ class Datalogger:
             if previous is not None and (previous == value or (math.isnan(previous) and math.isnan(value))):
                 continue
             self._params[name] = value
-            msg = self._mav.param_value_encode(name.encode("ascii"), value, PARAM_TYPE_REAL32, count, index)
+            msg = self._mav.param_value_encode(name.encode("ascii"), value, MAV_PARAM_TYPE_REAL32, count, index)
             self._append(t, msg.pack(self._mav))

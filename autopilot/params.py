@@ -2,18 +2,16 @@
 
 Every gain, threshold and switch the core uses is a row of `PARAMETERS`; the MAVLink parameter
 service, persistence, the docs (`generate_markdown`) and the GCS metadata are all derived from it.
-Where a parameter existed in the 2015 firmware its name there is given in the description
-(firmware_facts §4.5); units are SI unless stated (angles in degrees where an operator types them).
+Where a parameter existed in the 2015 firmware its name there is given in the description; units are SI unless stated (angles in degrees where an operator types them).
 """
 from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from pathlib import Path
 
 from autopilot.api import Mode, ParamResult, ParamSpec
+from autopilot.atomic_json import write_json_atomically
 
 PARAM_NAME_MAX = 16  # MAVLink param_id length
 
@@ -89,7 +87,7 @@ PARAMETERS: tuple[ParamSpec, ...] = (
               "Speed controller feed-forward: throttle per m/s of setpoint (about 1/1.9, full throttle "
               "giving 1.9 m/s, thesis §3.2)."),
     ParamSpec("SPD_MAX", 2.0, 0.1, 5.0, "m/s", "Largest speed setpoint accepted."),
-    # --- health and faults (thesis §2.7, firmware_facts §3.3) ---
+    # --- health and faults (thesis §2.7) ---
     ParamSpec("GCS_TIMEOUT", 30.0, 1.0, 3600.0, "s",
               "Ground-station silence, counted from the last ground-station HEARTBEAT, after which the "
               "link counts as lost and GCS_LOSS_ACTION is taken (firmware GCS_DISCONNECTION_TIME). A boat "
@@ -174,20 +172,10 @@ class ParameterStore:
         return {spec.name: self._values[i] for i, spec in enumerate(self._specs)}
 
     def save(self, path: str | Path) -> ParamResult:
-        """Write all values as JSON atomically (temp file, fsync, os.replace); never leaves a torn file."""
+        """Write all values as JSON atomically (`autopilot.atomic_json`); never leaves a torn file."""
         path = Path(path)
         try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
-            try:
-                with os.fdopen(fd, "w") as handle:
-                    json.dump(self.as_dict(), handle, indent=1, sort_keys=True)
-                    handle.flush()
-                    os.fsync(handle.fileno())
-                os.replace(tmp, path)
-            except BaseException:
-                Path(tmp).unlink(missing_ok=True)
-                raise
+            write_json_atomically(path, self.as_dict(), indent=1, sort_keys=True)
         except OSError as exc:
             return ParamResult(False, math.nan, f"cannot save parameters to {path}: {exc}")
         return ParamResult(True, math.nan)

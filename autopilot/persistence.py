@@ -5,8 +5,8 @@
         log.warning("mission: %s", problem)
     keeper.after_step(t)                   # every control step: saves when the mission or seq changed
 
-`MissionFile.save` writes atomically (temp file in the same folder, fsync, os.replace, fsync of the
-folder), so a kill at any moment leaves the old or the new file, never a torn one. `load` never
+`MissionFile.save` writes through `autopilot.atomic_json` (temp file in the same folder, fsync,
+os.replace, fsync of the folder), so a kill at any moment leaves the old or the new file, never a torn one. `load` never
 raises: a missing, corrupt or refused file gives an empty mission and the reasons. A restart never
 resumes navigation by itself: the boat comes up in Manual with the actuators disabled, and the
 saved current waypoint is where the next Auto starts.
@@ -14,13 +14,12 @@ saved current waypoint is where the next Auto starts.
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from dataclasses import asdict, fields
 from pathlib import Path
 from typing import Sequence
 
 from autopilot.api import CommandResult, MissionItem, MissionResult, Mode, Refusal, VehicleCore
+from autopilot.atomic_json import write_json_atomically
 
 FORMAT = "seaslug-mission"
 VERSION = 1
@@ -38,18 +37,7 @@ class MissionFile:
         document = {"format": FORMAT, "version": VERSION, "current": int(current),
                     "items": [asdict(item) for item in items]}
         try:
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(dir=self.path.parent, prefix=self.path.name, suffix=".tmp")
-            try:
-                with os.fdopen(fd, "w") as handle:
-                    json.dump(document, handle, indent=1)  # NaN (an unset param4) is kept as NaN
-                    handle.flush()
-                    os.fsync(handle.fileno())
-                os.replace(tmp, self.path)
-            except BaseException:
-                Path(tmp).unlink(missing_ok=True)
-                raise
-            _fsync_directory(self.path.parent)  # the rename itself survives a power cut
+            write_json_atomically(self.path, document, indent=1)  # NaN (an unset param4) is kept as NaN
         except OSError as exc:
             return CommandResult.refused(Refusal.FAILED, f"cannot save the mission to {self.path}: {exc}")
         return CommandResult.ok()
@@ -103,14 +91,6 @@ def _item(index: int, raw: object) -> MissionItem:
 def _same_mission(a: tuple[MissionItem, ...], b: tuple[MissionItem, ...] | None) -> bool:
     # repr is exact for floats and, unlike ==, treats the NaN of an unset param4 as equal to itself
     return a is b or (b is not None and repr(a) == repr(b))
-
-
-def _fsync_directory(folder: Path) -> None:
-    fd = os.open(folder, os.O_RDONLY)
-    try:
-        os.fsync(fd)
-    finally:
-        os.close(fd)
 
 
 def restore_mission(core: VehicleCore, t: float, items: Sequence[MissionItem], current: int) -> list[str]:

@@ -1,4 +1,4 @@
-"""Thesis results in simulation (issue 6): lockstep evaluation, the datalogger, replay, sweeps, benchmarks.
+"""Thesis results in simulation: lockstep evaluation, the datalogger, replay, sweeps, benchmarks.
 
     seaslug evaluate --mission trapezoid --json out.json --plots plots/   # or bowtie, algal_bloom, front_detection
     seaslug evaluate --mission survey.plan --sea-state beaufort2 --current 0.2 0 --seed 3 --param L2_TSTAR=10

@@ -18,13 +18,11 @@ import numpy as np
 import mavlink_dialect
 from autopilot.api import CommandResult, MissionChange, MissionItem, Mode, ParamResult, VehicleCore
 from autopilot.datalogger import Datalogger
-from mavlink_dialect.frames import int_scale
+from mavlink_dialect.enums import MAV_CMD_COMPONENT_ARM_DISARM, MAV_CMD_MISSION_START, MAV_PARAM_TYPE_REAL32
+from mavlink_dialect.frames import from_int, to_int
 
 GCS_SYSTEM_ID = 255
 GCS_COMPONENT_ID = 190          # MAV_COMP_ID_MISSIONPLANNER
-MAV_CMD_MISSION_START = 300
-MAV_CMD_COMPONENT_ARM_DISARM = 400
-MAV_PARAM_TYPE_REAL32 = 9
 MAV_TYPE_GCS, MAV_AUTOPILOT_INVALID, MAV_STATE_ACTIVE = 6, 8, 4
 MAV_MISSION_TYPE_MISSION = 0
 REPLAY_PROFILE = "generic"      # mission item 0 is the first real item, as the driver uploads it
@@ -37,8 +35,8 @@ def _f32(value: float) -> float:
 
 def as_sent(item: MissionItem) -> MissionItem:
     """The item as a receiver of its MISSION_ITEM_INT decodes it: int32 x/y, float32 params and z."""
-    scale = int_scale(item.frame)
-    return replace(item, x=round(item.x * scale) / scale, y=round(item.y * scale) / scale, z=_f32(item.z),
+    return replace(item, x=from_int(to_int(item.x, item.frame), item.frame),
+                   y=from_int(to_int(item.y, item.frame), item.frame), z=_f32(item.z),
                    param1=_f32(item.param1), param2=_f32(item.param2), param3=_f32(item.param3),
                    param4=_f32(item.param4))
 
@@ -73,10 +71,9 @@ class CoreDriver:
         self._journal(t, self._mav.mission_count_encode(*self._target, len(items), MAV_MISSION_TYPE_MISSION))
         sent = [as_sent(item) for item in items]
         for item in sent:
-            scale = int_scale(item.frame)
             self._journal(t, self._mav.mission_item_int_encode(
                 *self._target, item.seq, item.frame, item.command, int(item.current), int(item.autocontinue),
-                item.param1, item.param2, item.param3, item.param4, round(item.x * scale), round(item.y * scale),
+                item.param1, item.param2, item.param3, item.param4, to_int(item.x, item.frame), to_int(item.y, item.frame),
                 item.z, MAV_MISSION_TYPE_MISSION))
         return self.core.mission.replace(sent)
 

@@ -12,8 +12,8 @@ from typing import Callable, Iterable, Sequence
 import can
 
 from autopilot.api import CommandResult, MissionChange, MissionFrame, MissionItem, Mode, VehicleCore
+from mavlink_dialect.enums import MAV_CMD_NAV_WAYPOINT
 
-CMD_NAV_WAYPOINT = 16
 StepCallback = Callable[["Lockstep", float], bool | None]  # return True to stop early
 
 
@@ -89,7 +89,7 @@ class Lockstep:
     def upload_waypoints(self, points: Sequence[tuple[float, float]],
                          frame: int = MissionFrame.GLOBAL) -> MissionChange:
         """NAV_WAYPOINT items at (x, y): (lat, lon) in global frames, (north, east) m in local ones."""
-        return self.upload([MissionItem(seq=i, frame=int(frame), command=CMD_NAV_WAYPOINT, x=x, y=y)
+        return self.upload([MissionItem(seq=i, frame=int(frame), command=MAV_CMD_NAV_WAYPOINT, x=x, y=y)
                             for i, (x, y) in enumerate(points)])
 
     def start_mission(self, first_seq: int = 0) -> CommandResult:

@@ -27,9 +27,9 @@ import numpy as np
 import mavlink_dialect
 from autopilot.api import MissionItem, Mode
 from autopilot.datalogger import CAN_EXTENDED_FLAG, LOGGER_COMPONENT_ID, NO_CURRENT_SEQ
+from mavlink_dialect.enums import MAV_SEVERITY_WARNING
 from mavlink_dialect.frames import from_int
 
-WARNING_SEVERITY = 4  # MAV_SEVERITY_WARNING and worse
 MAV_RESULT_ACCEPTED = 0
 MAV_MISSION_ACCEPTED = 0
 
@@ -160,7 +160,7 @@ class _Replayer:
             key = refusal_key(msg)
             if key is not None:
                 self.step_refusals.append((key, f"t={t:.2f} {key[0]} {key[1]}: result {key[2]}"))
-            elif msg.get_type() == "STATUSTEXT" and msg.severity <= WARNING_SEVERITY:
+            elif msg.get_type() == "STATUSTEXT" and msg.severity <= MAV_SEVERITY_WARNING:  # warning and worse
                 self.warnings.append(f"t={t:.2f} {_text(msg.text)}")
 
     def end_step(self, recorded_refusals: list[tuple]) -> None:

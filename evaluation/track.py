@@ -66,7 +66,7 @@ class TrackRecord:
         return float(np.sum(np.hypot(np.diff(self.north), np.diff(self.east))))
 
     def summary(self) -> dict[str, float | int | str | bool]:
-        """The figures `seaslug evaluate --json` writes, under the issue's key names."""
+        """The figures `seaslug evaluate --json` writes, under their published key names."""
         stats = crosstrack_stats(self.path_crosstrack)
         acquired = acquisition_index(self.path_crosstrack)
         return {

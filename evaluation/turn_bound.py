@@ -35,10 +35,10 @@ from sim.vessel import WHEELBASE_M
 from survey.thesis_missions import THESIS_MISSION_NAMES
 
 MIN_TURN_RADIUS_M = WHEELBASE_M / math.tan(RUDDER_LIMIT_RAD)   # eq. 3.6 at full rudder: 5.88 m
-CRUISE_MPS = 1.45            # issue 6's cruise speed (the plateau of the speed trapezoid)
+CRUISE_MPS = 1.45            # the thesis missions' cruise speed (the plateau of the speed trapezoid)
 PERIOD_S = 0.01              # the 100 Hz loop samples the error at this period
 REPORT_SPEEDS_MPS = (1.0, 1.45, 1.9)
-TARGET_STD_M = 0.3           # issue 6's calm-water target
+TARGET_STD_M = 0.3           # the thesis missions' calm-water crosstrack target
 TARGET_MEAN_M = 0.1
 STRAIGHT_TURN_RAD = 1e-9     # below this the legs are one line: the corner costs nothing
 LEAD_IN_RADII = 3.0          # the window starts this far before both the corner and the departure

@@ -1,6 +1,6 @@
 """The one mode table every side shares: SeaSlug modes <-> MAVLink HEARTBEAT / SET_MODE / standard modes.
 
-The autopilot presents itself as ArduPilot Rover (anchors note §0.1, B1), so custom_mode carries Rover
+The autopilot presents itself as ArduPilot Rover (stock QGroundControl offers its mode selector only to ArduPilot and PX4), so custom_mode carries Rover
 mode numbers. FAULT has no Rover counterpart: it reports as HOLD (actuators neutral) and cannot be
 commanded. Numeric MAVLink constants are written out here (they are fixed by the spec) so that this
 module does not need the 1.8 MB generated dialect; a test checks them against it.

@@ -47,10 +47,6 @@ class Config:
         value = self.data[section][key]
         return Path(value).expanduser() if value else None
 
-    def with_overrides(self, overrides: dict[str, Any]) -> "Config":
-        merged = _merge(self.data, overrides)
-        check_ranges(merged)
-        return Config(merged)
 
 
 def _in_range(data: dict[str, Any], section: str, key: str, low: float, high: float, why: str) -> None:

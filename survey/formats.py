@@ -25,9 +25,9 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from mavlink_dialect.enums import MAV_CMD_NAV_WAYPOINT
 from sim.config import DEFAULT_START_LAT, DEFAULT_START_LON
 from survey.model import (
-    CMD_NAV_WAYPOINT,
     FRAME_GLOBAL,
     FRAME_GLOBAL_RELATIVE_ALT,
     FRAME_LOCAL_OFFSET_NED,
@@ -173,7 +173,7 @@ def wpl_text(mission: Mission) -> str:
     is home (as Mission Planner writes it), the mission's items follow from row 1."""
     lat, lon = planned_home(mission)
     # Mission Planner's home row: current, absolute-altitude frame, a waypoint at home
-    home = ["0", "1", str(FRAME_GLOBAL), str(CMD_NAV_WAYPOINT), "0.0", "0.0", "0.0", "0.0", _num(lat), _num(lon), "0.0", "1"]
+    home = ["0", "1", str(FRAME_GLOBAL), str(MAV_CMD_NAV_WAYPOINT), "0.0", "0.0", "0.0", "0.0", _num(lat), _num(lon), "0.0", "1"]
     lines = [WPL_HEADER, "\t".join(home)]
     for seq, item in enumerate(mission.items, start=1):
         fields = [str(seq), "0", str(item.frame), str(item.command)]
@@ -229,7 +229,7 @@ def csv_text(mission: Mission) -> str:
     plain = Waypoint(0.0, 0.0, frame=default_frame)
     for seq, item in enumerate(mission.items):
         if (item.frame, item.command, item.z, item.param1, item.param2, item.param3, item.autocontinue) != (
-            default_frame, CMD_NAV_WAYPOINT, plain.z, plain.param1, plain.param2, plain.param3, plain.autocontinue
+            default_frame, MAV_CMD_NAV_WAYPOINT, plain.z, plain.param1, plain.param2, plain.param3, plain.autocontinue
         ) or not math.isnan(item.param4):
             raise MissionError(
                 f"item {seq + 1} carries more than a position (frame {item.frame}, command {item.command}); "

@@ -18,13 +18,13 @@ import numpy as np
 
 from survey import geodesy
 
+from mavlink_dialect.enums import MAV_CMD_NAV_WAYPOINT
 from mavlink_dialect.frames import (  # noqa: F401  (re-exported: survey.formats reads them from here)
     FRAME_GLOBAL, FRAME_GLOBAL_INT, FRAME_GLOBAL_RELATIVE_ALT, FRAME_GLOBAL_RELATIVE_ALT_INT, FRAME_LOCAL_NED,
-    FRAME_LOCAL_OFFSET_NED, FRAME_MISSION, GLOBAL_FRAMES, LOCAL_FRAMES, int_scale as item_int_scale,
+    FRAME_LOCAL_OFFSET_NED, FRAME_MISSION, GLOBAL_FRAMES, LOCAL_FRAMES, from_int, int_scale as item_int_scale, to_int,
 )
 
 # MAV_CMD numbers of the navigation commands that carry a position in x, y
-CMD_NAV_WAYPOINT = 16
 POSITION_COMMANDS = frozenset({16, 17, 18, 19, 21, 82})  # WAYPOINT, LOITER_UNLIM/TURNS/TIME, LAND, SPLINE_WAYPOINT
 
 
@@ -49,7 +49,7 @@ class Waypoint:
     y: float
     z: float = 0.0
     frame: int = FRAME_GLOBAL_RELATIVE_ALT
-    command: int = CMD_NAV_WAYPOINT
+    command: int = MAV_CMD_NAV_WAYPOINT
     param1: float = 0.0  # hold time, s
     param2: float = 0.0  # acceptance radius, m (0: the boat's switch radius)
     param3: float = 0.0  # pass radius, m
@@ -83,11 +83,11 @@ class Waypoint:
             x, y = (0.0 if math.isnan(v) else v for v in (x, y))
             if not (math.isfinite(x) and math.isfinite(y)):
                 raise MissionError(f"x, y ({x!r}, {y!r}) must be finite numbers")
-        scale = item_int_scale(self.frame)
-        limit = 2**31 / scale
-        if abs(x) >= limit or abs(y) >= limit:
-            raise MissionError(f"x, y ({x!r}, {y!r}) exceed MAVLink's +-{limit:.0f} in frame {self.frame}")
-        x, y = round(x * scale) / scale, round(y * scale) / scale
+        try:
+            x, y = from_int(to_int(x, self.frame), self.frame), from_int(to_int(y, self.frame), self.frame)
+        except ValueError:
+            limit = 2**31 / item_int_scale(self.frame)
+            raise MissionError(f"x, y ({x!r}, {y!r}) exceed MAVLink's +-{limit:.0f} in frame {self.frame}") from None
         object.__setattr__(self, "x", x)
         object.__setattr__(self, "y", y)
 

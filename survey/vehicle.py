@@ -30,24 +30,23 @@ from mavsdk.logging import log_subscribe
 
 import mavlink_dialect
 from mavlink_dialect import modes
+from mavlink_dialect.enums import MAV_CMD_COMPONENT_ARM_DISARM, MAV_CMD_DO_SET_MODE, MAV_CMD_MISSION_START
+from mavlink_dialect.frames import from_int, to_int
 from mavlink_dialect.modes import SeaSlugMode
 from mavlink_dialect.statustext import StatusTextAssembler
-from survey.model import GLOBAL_FRAMES, Mission, MissionError, Waypoint, check_capacity, item_int_scale
+from survey.model import GLOBAL_FRAMES, Mission, MissionError, Waypoint, check_capacity
 from survey.status import VehicleStatus
 
 DEFAULT_URL = "udpin://0.0.0.0:14540"
-MAV_CMD_COMPONENT_ARM_DISARM = 400
 MAV_MODE_FLAG_SAFETY_ARMED = 128
 HEARTBEAT_WAIT_S = 3.0
 REFUSAL_TEXT_WAIT_S = 1.0     # the boat sends its reason right after the COMMAND_ACK
 REFUSAL_PREFIX = "Command refused: "
-MAV_CMD_DO_SET_MODE = 176
 COMMAND_ATTEMPTS = 3
 PARAM_WAIT_S = 10.0
 STATUS_LISTEN_S = 2.5          # the slowest stream the status line reads (BATTERY_STATUS) is 0.5 Hz
 PARAM_REFUSAL_PREFIXES = ("Parameter refused: ", "Unknown parameter")
 DEFAULT_CONNECT_TIMEOUT_S = 15.0
-MAV_CMD_MISSION_START = 300
 MAV_RESULT_NAMES = {0: "ACCEPTED", 1: "TEMPORARILY_REJECTED", 2: "DENIED", 3: "UNSUPPORTED", 4: "FAILED", 5: "IN_PROGRESS", 6: "CANCELLED"}
 MISSION_RAW_REASONS = {
     MissionRawResult.TIMEOUT: "the boat did not answer the mission transfer in time",
@@ -89,12 +88,11 @@ def to_mission_items(mission: Mission, home_first: bool = False) -> list[Mission
         waypoints.insert(0, Waypoint(0.0, 0.0, frame=0))
     items = []
     for seq, wp in enumerate(waypoints):
-        scale = item_int_scale(wp.frame)
         items.append(
             MissionItem(
                 seq=seq, frame=wp.frame, command=wp.command, current=int(seq == 0), autocontinue=int(wp.autocontinue),
                 param1=wp.param1, param2=wp.param2, param3=wp.param3, param4=wp.param4,
-                x=round(wp.x * scale), y=round(wp.y * scale), z=wp.z, mission_type=0,
+                x=to_int(wp.x, wp.frame), y=to_int(wp.y, wp.frame), z=wp.z, mission_type=0,
             )
         )
     return items
@@ -106,15 +104,13 @@ def from_mission_items(items: list[MissionItem], home_first: bool = False) -> Mi
     if home_first and items:
         first, items = items[0], items[1:]
         if first.frame in GLOBAL_FRAMES and (first.x, first.y) != (0, 0):  # 0,0: the boat has no home yet
-            scale = item_int_scale(first.frame)
-            home = (first.x / scale, first.y / scale)
+            home = (from_int(first.x, first.frame), from_int(first.y, first.frame))
     waypoints = []
     for item in items:
-        scale = item_int_scale(item.frame)
         try:
             waypoints.append(
                 Waypoint(
-                    item.x / scale, item.y / scale, item.z, item.frame, item.command,
+                    from_int(item.x, item.frame), from_int(item.y, item.frame), item.z, item.frame, item.command,
                     item.param1, item.param2, item.param3, item.param4, bool(item.autocontinue),
                 )
             )

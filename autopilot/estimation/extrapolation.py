@@ -1,4 +1,4 @@
-"""100 Hz position extrapolation between GPS fixes (thesis §4.2.3, firmware_facts §5 step 6)."""
+"""100 Hz position extrapolation between GPS fixes (thesis §4.2.3)."""
 from __future__ import annotations
 
 

@@ -133,7 +133,7 @@ class CornerManoeuvre:
         planned_end = plan.orders[plan.closing + 1][0]
         if self.shift is None and elapsed >= plan.hold_from_s:
             turned = -math.copysign(1.0, plan.turn_rad) * math.remainder(heading - self.course_in, math.tau)
-            no_heading = turned != turned and elapsed >= planned_end   # no IMU: the clock alone
+            no_heading = math.isnan(turned) and elapsed >= planned_end   # no IMU: the clock alone
             if turned >= abs(plan.turn_rad) - plan.after_closing_rad or no_heading or \
                     elapsed >= planned_end + MAX_HOLD_EXTENSION_S:
                 self.shift = elapsed - planned_end

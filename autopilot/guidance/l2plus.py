@@ -1,4 +1,4 @@
-"""L2+ path following (thesis §4.4.1, firmware_facts §5 `L2PlusWP1`), on north/east metres."""
+"""L2+ path following (thesis §4.4.1; the firmware's `L2PlusWP1`), on north/east metres."""
 from __future__ import annotations
 
 import math

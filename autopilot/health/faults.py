@@ -35,7 +35,7 @@ _MOTOR_INOPERABLE = int(RudderError.MOTOR_INOPERABLE)
 # Triggers that put the boat in Fault whatever the mode; the others only while navigating.
 _LOST = {name: f"{name} lost" for name in CORE_SUBSYSTEMS}
 ANY_MODE_TRIGGERS = frozenset({"emergency stop", "rudder stalled", "prop stalled"})
-# Trigger -> the firmware primary's error bit for it (firmware_facts §3.2), for NODE_STATUS and the
+# Trigger -> the firmware primary's error bit for it, for NODE_STATUS and the
 # datalogger's fault flags. "prop stalled" has no bit in the firmware's 16-bit error word.
 PRIMARY_ERROR_BITS = {
     "gcs silent": PrimaryError.GCS_DISCONNECTED,

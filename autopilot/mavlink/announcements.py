@@ -2,7 +2,7 @@
 
 QGC speaks STATUSTEXT aloud; the SeaSlug tells the operator the crosstrack error and the distance to
 the next waypoint every 30 s in Auto (thesis §2.5.1), counting again from entering Auto and from
-each waypoint reached (firmware_facts §4.7).
+each waypoint reached (as the 2015 firmware did).
 """
 from __future__ import annotations
 

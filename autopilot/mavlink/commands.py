@@ -18,7 +18,8 @@ from typing import Any, Callable, Hashable
 
 from autopilot.api import CommandResult, Mode, Refusal
 from mavlink_dialect import modes
-from mavlink_dialect.frames import GLOBAL_FRAMES, int_scale
+from mavlink_dialect.frames import GLOBAL_FRAMES
+from mavlink_dialect.frames import from_int as xy_from_int
 
 from .context import Outgoing, ServiceContext, core_mode
 from .identity import IdentityService
@@ -60,9 +61,8 @@ class Command:
 
     @staticmethod
     def from_int(msg: Any, peer: Hashable) -> "Command":
-        scale = int_scale(msg.frame)
-        return Command(msg.command, (msg.param1, msg.param2, msg.param3, msg.param4, msg.x / scale,
-                                     msg.y / scale, msg.z), msg.frame,
+        return Command(msg.command, (msg.param1, msg.param2, msg.param3, msg.param4, xy_from_int(msg.x, msg.frame),
+                                     xy_from_int(msg.y, msg.frame), msg.z), msg.frame,
                        (msg.get_srcSystem(), msg.get_srcComponent()), peer)
 
 

@@ -5,6 +5,8 @@ from dataclasses import dataclass
 from typing import Any, Hashable
 
 from autopilot.api import Mode, VehicleCore
+from mavlink_dialect.enums import (MAV_SEVERITY_INFO as SEVERITY_INFO, MAV_SEVERITY_NOTICE as SEVERITY_NOTICE,
+                                   MAV_SEVERITY_WARNING as SEVERITY_WARNING)
 from mavlink_dialect.modes import SeaSlugMode
 from mavlink_dialect.statustext import STATUSTEXT_CHUNK
 
@@ -15,10 +17,6 @@ from .profiles import IdentityProfile
 # request QGC repeats costs bandwidth too.
 REFUSAL_TEXT_PERIOD_S = 60.0
 REFUSAL_KINDS_KEPT = 256
-
-SEVERITY_WARNING = 4
-SEVERITY_NOTICE = 5
-SEVERITY_INFO = 6
 
 
 @dataclass(frozen=True)

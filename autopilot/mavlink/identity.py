@@ -26,7 +26,7 @@ UNDER_WAY_SPEED_MPS = 0.3
 UNDER_WAY_THROTTLE = 0.05
 MANUAL_SETTLE_S = 5.0
 FLIGHT_SW_VERSION = (0, 1, 0)   # seaslug package version, major.minor.patch
-FIRMWARE_VERSION_TYPE_DEV = 0   # not OFFICIAL, so QGC does not nag about "latest stable" (anchors A2)
+FIRMWARE_VERSION_TYPE_DEV = 0   # not OFFICIAL, so QGC does not nag about "latest stable"
 
 
 class IdentityService:

@@ -22,7 +22,8 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Hashable
 
 from autopilot.api import CommandResult, MissionItem, MissionResult, Refusal
-from mavlink_dialect.frames import FRAME_GLOBAL, FRAME_GLOBAL_INT, GLOBAL_FRAMES, int_scale
+from mavlink_dialect.enums import MAV_CMD_NAV_WAYPOINT
+from mavlink_dialect.frames import FRAME_GLOBAL, FRAME_GLOBAL_INT, GLOBAL_FRAMES, from_int, int_scale, to_int
 
 from .context import SEVERITY_WARNING, Outgoing, ServiceContext
 
@@ -31,13 +32,12 @@ ITEM_TIMEOUT_S = 0.25        # waiting for a requested item
 MAX_RETRIES = 5
 INT32_MAX = 2**31 - 1
 
-MAV_CMD_NAV_WAYPOINT = 16
 GUIDED_GOTO = 2   # MISSION_ITEM.current value ArduPilot uses for "go to this point now"
 HOME_FRAMES = frozenset({FRAME_GLOBAL, FRAME_GLOBAL_INT})  # absolute altitude, as a home position is
 
 
 def _from_wire(value: float, frame: int, is_int: bool) -> float:
-    return value / int_scale(frame) if is_int else float(value)
+    return from_int(value, frame) if is_int else float(value)
 
 
 def _fits_int_message(value: float, frame: int) -> bool:
@@ -48,7 +48,7 @@ def _fits_int_message(value: float, frame: int) -> bool:
 def _to_wire(value: float, frame: int) -> int:
     if not math.isfinite(value) or not _fits_int_message(value, frame):
         return 0   # only unused fields of DO items can hold such values (the store validates positions)
-    return round(value * int_scale(frame))
+    return to_int(value, frame)
 
 
 @dataclass

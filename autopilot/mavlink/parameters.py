@@ -11,9 +11,10 @@ from __future__ import annotations
 
 from typing import Any, Hashable
 
+from mavlink_dialect.enums import MAV_PARAM_TYPE_REAL32
+
 from .context import SEVERITY_WARNING, Outgoing, ServiceContext
 
-MAV_PARAM_TYPE_REAL32 = 9
 PARAM_INDEX_BY_NAME = -1
 
 # PARAM_VALUE messages per second while a list is being sent, per telemetry stream set

@@ -1,9 +1,9 @@
 """The two identities the autopilot can present to ground stations.
 
 - "rover" (default): looks like ArduPilot Rover on a boat frame, because stock QGroundControl gives a
-  mode selector and Start Mission / RTL / Hold actions only to ArduPilot and PX4 (anchors note §0.1,
-  A4). ArduPilot conventions follow from that: mission item 0 is home, parameters C-cast, and the
-  parameters QGC's ArduPilot setup pages read are served (anchors §F), each mapped onto what the
+  mode selector and Start Mission / RTL / Hold actions only to ArduPilot and PX4.
+  ArduPilot conventions follow from that: mission item 0 is home, parameters C-cast, and the
+  parameters QGC's ArduPilot setup pages read are served, each mapped onto what the
   SeaSlug really has.
 - "generic": spec-pure MAV_AUTOPILOT_GENERIC; mission item 0 is the first real item, byte-wise
   parameter encoding, no ArduPilot parameters.

@@ -106,7 +106,7 @@ class MavlinkServices:
         if mission_current_now:
             out.append(Outgoing(self.telemetry.mission_current(snap)))
         if snap.home != self._home:
-            # HOME_POSITION at once when home moves, not only on its slow stream (anchors A3)
+            # HOME_POSITION at once when home moves, not only on its slow stream
             self._home = snap.home
             out += [Outgoing(msg) for msg in self.telemetry.build("HOME_POSITION", snap)]
         out += self.telemetry.tick(t, snap)

@@ -4,7 +4,7 @@ Stream sets (Hz per message). Byte rates measured by `python -m autopilot.mavlin
 (MAVLink 2, unsigned / signed, navigating in Auto with every node and raw sensor reporting, including
 HEARTBEAT and the 30 s STATUSTEXT):
 - "radio": sized for a 57600-baud SiK radio (5760 B/s raw, about 3-4 kB/s usable after ECC and
-  duty cycle, anchors A3). Budget 1.5 kB/s for streams, leaving the rest for parameter (50/s,
+  duty cycle). Budget 1.5 kB/s for streams, leaving the rest for parameter (50/s,
   1.85 kB/s while a list downloads) and mission transfers, STATUSTEXT and the uplink (QGC's joystick
   alone is about 0.8 kB/s). Measured 1050 B/s (1450 B/s signed), of which RUDDER_RAW 20, TOKIMEC 54,
   NODE_STATUS 54, WAYPOINT_STATUS 44 B/s.
@@ -14,7 +14,7 @@ HEARTBEAT and the 30 s STATUSTEXT):
   Measured 49.2 B/s (72.0 B/s signed), leaving room for commands, mission items and STATUSTEXT.
 - "full": everything at the rates QGC's ArduPilot plugin asks for (loopback / SITL). Measured
   1685 B/s (2310 B/s signed).
-The SeaSlug dialect messages keep the firmware's ground-station rates (firmware_facts §4.1) in "radio"
+The SeaSlug dialect messages keep the firmware's ground-station rates in "radio"
 and "full": RUDDER_RAW, WSO100, DST800, TOKIMEC, NODE_STATUS, WAYPOINT_STATUS, BASIC_STATE2 1 Hz,
 MAIN_POWER 2 Hz. One that has no data yet (RUDDER_RAW before 0x080, TOKIMEC before IMU attitude) is
 left out rather than sent as zeros.

@@ -11,10 +11,10 @@ from typing import Callable, Sequence
 
 from autopilot.api import MissionChange, MissionFrame, MissionItem, MissionResult
 from autopilot.estimation.gps_filter import jump_distance_m
+from mavlink_dialect.enums import MAV_CMD_DO_CHANGE_SPEED as CMD_DO_CHANGE_SPEED
+from mavlink_dialect.enums import MAV_CMD_NAV_RETURN_TO_LAUNCH as CMD_NAV_RETURN_TO_LAUNCH
+from mavlink_dialect.enums import MAV_CMD_NAV_WAYPOINT as CMD_NAV_WAYPOINT
 
-CMD_NAV_WAYPOINT = 16
-CMD_NAV_RETURN_TO_LAUNCH = 20
-CMD_DO_CHANGE_SPEED = 178
 SUPPORTED_COMMANDS = {CMD_NAV_WAYPOINT: "NAV_WAYPOINT", CMD_NAV_RETURN_TO_LAUNCH: "NAV_RETURN_TO_LAUNCH",
                       CMD_DO_CHANGE_SPEED: "DO_CHANGE_SPEED"}
 GLOBAL_FRAMES = frozenset({MissionFrame.GLOBAL, MissionFrame.GLOBAL_RELATIVE_ALT, MissionFrame.GLOBAL_INT,

@@ -12,7 +12,7 @@ from typing import Protocol
 
 from autopilot.api import CommandResult, Mode, Refusal
 
-RUDDER_CENTRED_RAD = 0.03        # the rudder node's own dead band (firmware_facts §5)
+RUDDER_CENTRED_RAD = 0.03        # the rudder node's own dead band
 FAULT_CENTRING_TIMEOUT_S = 5.0   # stop ordering the rudder after this even if it never reports centred
 
 

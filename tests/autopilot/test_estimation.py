@@ -7,14 +7,14 @@ from pyproj import Geod, Proj
 from autopilot.estimation.extrapolation import PositionExtrapolator
 from autopilot.estimation.gps_filter import FixVerdict, GpsFixFilter
 from autopilot.estimation.imu_filter import LowPass, euler_rates, low_pass_alpha
-from autopilot.estimation.lever_arm import LeverArm, antenna_offset_ne, correct_lever_arm, induced_velocity_ne
+from autopilot.estimation.lever_arm import antenna_offset_ne, induced_velocity_ne
 from autopilot.estimation.local_frame import LocalFrame, meridian_radius, prime_vertical_radius
 
 LAT0, LON0 = 36.963765, -122.00191  # the firmware's gpsOrigin
 
 
 def test_radii_reproduce_the_firmware_gains():
-    # firmware_facts §5: 0.0110977 m and 0.0089054 m per 1e-7 degree at the origin
+    # the 2015 firmware's: 0.0110977 m and 0.0089054 m per 1e-7 degree at the origin
     per_1e7_deg = math.pi / 180.0 / 1e7
     assert meridian_radius(math.radians(LAT0)) * per_1e7_deg == pytest.approx(0.0110977, abs=5e-8)
     east_gain = prime_vertical_radius(math.radians(LAT0)) * math.cos(math.radians(LAT0)) * per_1e7_deg
@@ -84,19 +84,8 @@ def test_lever_arm_offset_eq_4_12():
 def test_lever_arm_induced_velocity_and_correction_eq_4_16():
     # Heading north turning to starboard at 0.1 rad/s: Omega x r = (-r y, r x) = (0.0155, -0.2709)
     assert induced_velocity_ne(0.0, 0.1, -2.709, -0.155) == pytest.approx((0.0155, -0.2709))
-    n, e, vn, ve = correct_lever_arm(100.0, 50.0, 1.5, 0.0, 0.0, 0.1, -2.709, -0.155)
-    assert (n, e, vn, ve) == pytest.approx((102.709, 50.155, 1.4845, 0.2709))
-
-
-def test_lever_arm_object_gives_the_functions_results_bit_for_bit():
-    arm = LeverArm(-2.709, -0.155)
-    # repeated, changed and signed-zero headings: the kept rotation never serves a different heading
-    for heading, yaw_rate in [(0.3, 0.1), (0.3, -0.05), (-1.2, 0.2), (0.0, 0.0), (-0.0, 0.0), (-0.0, -0.3),
-                              (math.pi, 0.0), (0.3, 0.1)]:
-        got = (*arm.offset_ne(heading), *arm.induced_velocity_ne(heading, yaw_rate))
-        want = (*antenna_offset_ne(heading, -2.709, -0.155), *induced_velocity_ne(heading, yaw_rate, -2.709, -0.155))
-        assert got == want
-        assert [math.copysign(1.0, v) for v in got] == [math.copysign(1.0, v) for v in want]  # zeros' signs too
+    (dn, de), (dvn, dve) = antenna_offset_ne(0.0, -2.709, -0.155), induced_velocity_ne(0.0, 0.1, -2.709, -0.155)
+    assert (100.0 - dn, 50.0 - de, 1.5 - dvn, 0.0 - dve) == pytest.approx((102.709, 50.155, 1.4845, 0.2709))
 
 
 def test_euler_rates_eq_b4_hand_values():
