@@ -290,7 +290,7 @@ def _at_first_turn(fault: Fault, seconds: float) -> Callable[[CampaignRun], None
 
 
 def _unjam_and_recalibrate(run: CampaignRun) -> None:
-    """The rudder node latches MOTOR_INOPERABLE until it is calibrated again (firmware_facts 0x081)."""
+    """The rudder node latches MOTOR_INOPERABLE until it is calibrated again (a 0x081 calibrate request, as in the 2015 firmware)."""
     run.plant.clear(Fault.RUDDER_STALL)
     run.command(MAV.MAV_CMD_PREFLIGHT_CALIBRATION, 0, 0, 0, 0, 0, 0, 1)
     run.run_for(60.0, until=lambda: not run.core.active_triggers)

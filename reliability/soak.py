@@ -12,7 +12,7 @@ prints hours simulated, wall time, RSS and (with --tracemalloc) traced Python me
 (after a warm-up hour, or a tenth of the run if shorter), faults injected and recovered, laps, the
 autopilot's compute time per 10 ms step (p99, max, steps over the period: the real-time deadline),
 and failures. Exit status 1 if anything failed. Nothing is written to disk: the soak's logs are the
-STATUSTEXT reports, kept in a bounded ring (the tlog datalogger is issue 6's and not attached here).
+STATUSTEXT reports, kept in a bounded ring (the tlog datalogger is not attached here).
 """
 from __future__ import annotations
 

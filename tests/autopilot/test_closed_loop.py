@@ -1,5 +1,5 @@
 """Closed loop with the plant in lockstep: line acquisition, the 180 deg turn, fault triggers, RC
-override and refused Auto (thesis ch. 4-5, issue 4 "done when"); the thesis missions are in
+override and refused Auto (thesis ch. 4-5); the thesis missions are in
 test_thesis_missions.py."""
 import math
 

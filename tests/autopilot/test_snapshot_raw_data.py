@@ -1,4 +1,4 @@
-"""The snapshot fields behind the full telemetry set (issue 8), filled from the plant's real CAN frames."""
+"""The snapshot fields behind the full telemetry set, filled from the plant's real CAN frames."""
 import math
 
 import pytest

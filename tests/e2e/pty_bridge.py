@@ -1,7 +1,7 @@
 """Two pseudo-terminals joined back to back, like a pair of telemetry radios (what socat would do).
 
 Each side gets a device path (the pty slave) that pyserial and MAVSDK open as a serial port; a thread
-copies bytes between the two masters. The baud rate is not emulated (tooling notes §6).
+copies bytes between the two masters. The baud rate is not emulated.
 """
 from __future__ import annotations
 

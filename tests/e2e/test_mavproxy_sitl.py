@@ -40,7 +40,7 @@ def test_mavproxy_loads_lists_back_and_switches_modes(tmp_path):
             env={**os.environ, "MAVLINK20": "1"})
         try:
             time.sleep(5)  # MAVProxy reads stdin only once the link is up
-            for command, pause in script:  # typed with pauses, as a person would (tooling notes §3 D)
+            for command, pause in script:  # typed with pauses, as a person would
                 proxy.stdin.write(command + "\n")
                 proxy.stdin.flush()
                 time.sleep(pause)

@@ -1,13 +1,13 @@
 """The thesis' path-following claim on the full trapezoid and bowtie missions in lockstep SITL.
 
-Targets of issue 6, measured with the thesis' rule (the error against the leg being steered, only the
+The thesis missions' targets, measured with the thesis' rule (the error against the leg being steered, only the
 mission's first acquisition left out, so the waypoint transitions count): in calm water |mean| <= 0.1 m
 and std <= 0.3 m; at the Beaufort 2-4 presets std <= 1.1 m (Table 5.1's worst) with >= 95 % within
 2.0 m; every waypoint reached.
 
 The corners decide it: with the planned corners (`autopilot/guidance/corner_plan.py`) calm water gives
 std 0.13 m (trapezoid) / 0.24 m (bowtie); L2+ alone gave 1.01 / 1.77 m. Calm runs are deterministic; the
-sea-state runs use seed 1 (the seed these tests always used). Over seeds 0-7 (issue 6 note) Beaufort 2
+sea-state runs use seed 1 (the seed these tests always used). Over seeds 0-7 Beaufort 2
 holds on every seed; at Beaufort 4 the within-2 m fraction is 91.4-98.7 % and falls below 95 % on 3 of
 8 seeds per mission, from the swell on the straight legs rather than the corners. Each run takes 5-15 s.
 """

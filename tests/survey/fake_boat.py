@@ -1,6 +1,6 @@
 """A small pymavlink boat for testing the survey client against real MAVLink on loopback UDP.
 
-It speaks just enough for MAVSDK (tooling notes §2.2/2.4): HEARTBEAT from compid 1,
+It speaks just enough for MAVSDK: HEARTBEAT from compid 1,
 AUTOPILOT_VERSION with MISSION_INT, GLOBAL_POSITION_INT, BATTERY_STATUS, the MISSION_*_INT upload /
 download / clear protocol with a capacity, and MAV_CMD_MISSION_START, after which it "sails" the
 mission: one item every `leg_s` seconds with MISSION_CURRENT, NAV_CONTROLLER_OUTPUT and

@@ -1,5 +1,5 @@
-"""Ground-station sides of the mission and parameter protocols, with QGC's timeouts and retries
-(anchors note A7, A8), driven in the harness' simulated time."""
+"""Ground-station sides of the mission and parameter protocols, with QGC's timeouts and retries,
+driven in the harness' simulated time."""
 from __future__ import annotations
 
 import math

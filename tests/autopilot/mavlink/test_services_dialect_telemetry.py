@@ -1,4 +1,4 @@
-"""The SeaSlug dialect streams of issue 8 (RUDDER_RAW, TOKIMEC, NODE_STATUS, WAYPOINT_STATUS), SYSTEM_TIME's
+"""The SeaSlug dialect streams (RUDDER_RAW, TOKIMEC, NODE_STATUS, WAYPOINT_STATUS), SYSTEM_TIME's
 unix time and MAIN_POWER's solar reading: rates per stream set and values from the snapshot, over real bytes."""
 from __future__ import annotations
 

@@ -96,7 +96,7 @@ SNAPSHOT_FLOATS = ["lat_deg", "lon_deg", "north_m", "east_m", "hdop", "heading_r
                    "wind_direction_rad", "water_depth_m", "water_temp_c", "solar_voltage_v", "solar_current_a",
                    "air_temp_c", "air_pressure_pa", "air_humidity_pct", "drive_throttle"]
 wild = st.floats(allow_nan=True, allow_infinity=True)
-# The raw-data fields of issue 8: floats anywhere, integers as wide as their CAN fields can carry.
+# The raw-data fields: floats anywhere, integers as wide as their CAN fields can carry.
 word = st.integers(0, 65535)
 raw_fields = st.fixed_dictionaries({
     "gps_unix_time_us": st.integers(-1, 1 << 70),

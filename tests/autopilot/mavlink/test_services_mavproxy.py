@@ -1,4 +1,4 @@
-"""A real headless MAVProxy loads a waypoint file into the services (anchors/tooling notes §3 form C)."""
+"""A real headless MAVProxy loads a waypoint file into the services (a waypoint file, as an operator does)."""
 from __future__ import annotations
 
 import asyncio

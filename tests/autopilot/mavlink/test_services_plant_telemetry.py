@@ -1,4 +1,4 @@
-"""The issue-8 telemetry from the real core in lockstep with the plant: every value has come through the
+"""The full telemetry set from the real core in lockstep with the plant: every value has come through the
 plant's CAN frames, the core's snapshot and real MAVLink bytes."""
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""QGroundControl's initial connect sequence (anchors note A2, A7, A8, §F) replayed over real bytes."""
+"""QGroundControl's initial connect sequence replayed over real bytes."""
 from __future__ import annotations
 
 import random
@@ -11,7 +11,7 @@ from services_gcs_clients import download, fetch_all_params
 from services_harness import GroundStation, Harness, mavlink
 
 COMPONENT_METADATA_ID = 397   # QGC asks for it; not in this dialect, so it must be refused promptly
-# What stock QGC 4.4.5 listed as missing against an ArduPilot-identity vehicle (anchors §F), with
+# What stock QGC 4.4.5 listed as missing against an ArduPilot-identity vehicle, with
 # the RCn_* of the channels RCMAP_* names.
 QGC_445_REQUIRED = (
     ["RCMAP_ROLL", "RCMAP_PITCH", "RCMAP_YAW", "RCMAP_THROTTLE", "COMPASS_DEV_ID", "COMPASS_DEV_ID2",
