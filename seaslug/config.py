@@ -48,7 +48,6 @@ class Config:
         return Path(value).expanduser() if value else None
 
 
-
 def _in_range(data: dict[str, Any], section: str, key: str, low: float, high: float, why: str) -> None:
     value = data[section][key]
     if not low <= value <= high:  # NaN fails too
