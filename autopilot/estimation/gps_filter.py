@@ -6,7 +6,7 @@ import math
 
 from autopilot.estimation.local_frame import meridian_radius, prime_vertical_radius
 
-# The GPS200 computes a solution every 0.25 s (firmware_facts §2), so a new fix is at least that much
+# The GPS200 computes a solution every 0.25 s, so a new fix is at least that much
 # later than the last one however close together the two arrive: in real time a late CAN frame, or a
 # plant or shell catching up, can deliver consecutive fixes one 10 ms control tick apart.
 SOLUTION_INTERVAL_S = 0.25
