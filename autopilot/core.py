@@ -16,11 +16,7 @@ from autopilot.api import (
     ActiveLeg, BatteryState, CommandResult, Event, EventKind, MissionFrame, MissionItem, MissionState, Mode, NodeReport,
     ParameterTable, Refusal, RudderRaw, SubsystemHealth, TokimecGps, VehicleSnapshot,
 )
-from autopilot.estimation.extrapolation import PositionExtrapolator
-from autopilot.estimation.gps_filter import FixVerdict, GpsFixFilter
-from autopilot.estimation.imu_filter import LowPass, euler_rates, low_pass_alpha
-from autopilot.estimation.lever_arm import antenna_offset_ne, induced_velocity_ne
-from autopilot.estimation.local_frame import LocalFrame
+from autopilot.estimation.estimator import Estimate, Estimator, EstimatorSettings
 from autopilot.guidance.l2plus import aim_point, lateral_acceleration
 from autopilot.guidance.corner_plan import LEG_MARGIN_M, CornerManoeuvre, corner_plan
 from autopilot.guidance.rudder import rudder_command
@@ -54,7 +50,6 @@ CORNER_MAX_OFFSET_M = 2.0
 CORNER_MAX_COURSE_OFFSET = math.radians(15.0)
 STATION_DRIFT_FACTOR = 2.0   # Guided keeps station within this many WP_SWITCH_DIST of its point
 _MISSION_UNDER_WAY = frozenset({MissionState.ACTIVE, MissionState.PAUSED, MissionState.COMPLETE})
-_OUTLIERS = frozenset({FixVerdict.SLEW, FixVerdict.ZERO, FixVerdict.OUT_OF_RANGE})
 # GCS_LOSS_ACTION values (params.py)
 LINK_LOSS_CARRY_ON, LINK_LOSS_FAULT, LINK_LOSS_HOLD, LINK_LOSS_RETURN = 0, 1, 2, 3
 WAITING_FOR_GPS = "waiting for GPS"
@@ -72,9 +67,6 @@ class _Gains:
     def __init__(self, params: ParameterTable) -> None:
         g = params.get
         self.wheelbase = g("WHEELBASE")
-        self.lever_arm = g("LEVER_ARM_EN") >= 0.5
-        self.antenna_x, self.antenna_y = g("GPS_OFFSET_X"), g("GPS_OFFSET_Y")
-        self.imu_cutoff = g("IMU_LPF_HZ")
         self.t_star, self.m_star = g("L2_TSTAR"), g("L2_MSTAR")
         self.tan_intercept = math.tan(math.radians(g("L2_INTERCEPT")))
         self.k_yaw_rate = g("YAW_RATE_K")
@@ -97,8 +89,10 @@ class _Gains:
             sensor_timeout=g("SENSOR_TIMEOUT"), node_timeout=g("NODE_TIMEOUT"),
             gps_bad_timeout=g("GPS_BAD_TIMEOUT"), gcs_timeout=g("GCS_TIMEOUT"), stall_time=g("STALL_TIME"),
             stall_rudder_error=math.radians(g("STALL_RUD_ERR")), stall_prop_rpm=g("STALL_PROP_RPM"))
-        self.startup_fixes = int(g("GPS_STARTUP_FIX"))
-        self.slew_limit = g("GPS_SLEW_LIMIT")
+        self.estimation = EstimatorSettings(
+            lever_arm=g("LEVER_ARM_EN") >= 0.5, antenna_x=g("GPS_OFFSET_X"), antenna_y=g("GPS_OFFSET_Y"),
+            imu_cutoff_hz=g("IMU_LPF_HZ"), gps_bad_timeout=g("GPS_BAD_TIMEOUT"),
+            startup_fixes=int(g("GPS_STARTUP_FIX")), slew_limit_mps=g("GPS_SLEW_LIMIT"))
         self.goto_max_dist = g("GOTO_MAX_DIST")
 
 
@@ -107,36 +101,22 @@ class AutopilotCore:
 
     def __init__(self, params: ParameterTable | None = None, *, mission_capacity: int = DEFAULT_CAPACITY) -> None:
         self.params: ParameterTable = params if params is not None else ParameterStore()
-        self.gps_filter = GpsFixFilter()
+        self.events: list[Event] = []
+        self.estimator = Estimator(self._event)
         self._gains_revision = None
         self._refresh_gains()
         self.mission = Mission(mission_capacity, min_spacing=lambda: self.params.get("WP_SWITCH_DIST"),
                                guard=self._mission_change_guard, max_speed=lambda: self.params.get("SPD_MAX"))
         self.decoder = BusDecoder()
         self.sensors = SensorState()
-        self.extrapolator = PositionExtrapolator()
-        self.yaw_rate_filter = LowPass()
         self.speed_controller = SpeedController()
         self.faults = FaultMonitor()
         self.sequencer = MissionSequencer()
         self.output = ActuatorOutput()
         self.modes = make_modes()
         self.mode = self.modes[Mode.MANUAL]
-        self.events: list[Event] = []
         self.t = 0.0
         self._started = False
-        # estimation
-        self.frame: LocalFrame | None = None
-        self.fix_lat = self.fix_lon = math.nan
-        self.last_fix_t: float | None = None   # None: no fix yet, the boat is waiting for GPS
-        self.north = self.east = math.nan
-        self.v_north = self.v_east = 0.0
-        self.ground_speed = 0.0
-        self.course = math.nan
-        self.yaw_rate = 0.0
-        self.position_fix = False
-        self.fixes_discarded = 0
-        self.home: tuple[float, float] | None = None
         # inputs from the ground station
         self.gcs_last_t: float | None = None   # None: no ground station heard yet, none to lose
         self.manual_rudder = self.manual_throttle = 0.0
@@ -175,7 +155,6 @@ class AutopilotCore:
         self.mission_returning = False  # in Return because the mission's RTL item asked for it
         self._progress_revision = -1
         self._pending: list[can.Message] = []
-        self._yaw_rate_raw: float | None = None
         self._next_health_t = -math.inf
 
     # ------------------------------------------------------------------ the step
@@ -186,8 +165,8 @@ class AutopilotCore:
         revision = getattr(self.params, "revision", None)
         if revision is None or revision != self._gains_revision:  # gains are copied only when a parameter changed
             self._refresh_gains()
-        self.sensors.apply_frames(t, frames, self.decoder.decode)
-        self._estimate(t, dt)
+        news = self.sensors.apply_frames(t, frames, self.decoder.decode)
+        self.estimator.step(t, dt, self.sensors, news)
         if t >= self._next_health_t:
             self._next_health_t = t + HEALTH_PERIOD_S
             self._check_health(t)
@@ -206,82 +185,18 @@ class AutopilotCore:
     def _refresh_gains(self) -> None:
         self._g = _Gains(self.params)
         self._gains_revision = getattr(self.params, "revision", None)
-        self.gps_filter.startup_fixes = self._g.startup_fixes
-        self.gps_filter.slew_limit_mps = self._g.slew_limit
+        self.estimator.configure(self._g.estimation)
 
-    # ------------------------------------------------------------------ estimation (thesis §4.2-4.3)
-    def _estimate(self, t: float, dt: float) -> None:
-        s, g = self.sensors, self._g
-        if s.imu_rates_new:
-            s.imu_rates_new = False
-            roll = 0.0 if math.isnan(s.roll) else s.roll
-            pitch = 0.0 if math.isnan(s.pitch) else s.pitch
-            self._yaw_rate_raw = euler_rates(s.rate_x, s.rate_y, s.rate_z, roll, pitch)[2]
-        if self._yaw_rate_raw is not None and dt > 0.0:
-            self.yaw_rate = self.yaw_rate_filter.update(self._yaw_rate_raw, low_pass_alpha(g.imu_cutoff, dt))
-        if s.gps_fix_new:
-            s.gps_fix_new = False
-            self._offer_fix(t, s.lat_deg, s.lon_deg, s.gnss_mode == GNSS_MODE_3D, s.gps_fix_repeat)
-        vn, ve = s.gps_velocity_ne
-        heading = 0.0 if math.isnan(s.yaw) else s.yaw
-        if g.lever_arm:
-            dvn, dve = induced_velocity_ne(heading, self.yaw_rate, g.antenna_x, g.antenna_y)
-            vn, ve = vn - dvn, ve - dve
-        self.v_north, self.v_east = vn, ve
-        self.ground_speed = math.hypot(vn, ve)
-        self.course = math.atan2(ve, vn) if self.ground_speed > 0.0 else math.nan
-        if self.frame is None:
-            return
-        self.extrapolator.advance(dt, vn, ve)
-        north, east = self.extrapolator.north, self.extrapolator.east
-        if g.lever_arm:
-            dn, de = antenna_offset_ne(heading, g.antenna_x, g.antenna_y)
-            north, east = north - dn, east - de
-        self.north, self.east = north, east
-        self.position_fix = (self.gps_filter.ready and s.gnss_mode in (GNSS_MODE_2D, GNSS_MODE_3D)
-                             and t - self.last_fix_t <= g.limits.gps_bad_timeout)
-        if self.home is None and self.position_fix:
-            self.home = self.frame.to_global(north, east)  # the boat's centre, not its GPS antenna
-            self._event(t, EventKind.INFO, f"Home set to {self.home[0]:.7f}, {self.home[1]:.7f}", SEVERITY_INFO)
-
-    def _offer_fix(self, t: float, lat: float, lon: float, fix_3d: bool, repeat: bool) -> None:
-        verdict = self.gps_filter.offer(t, lat, lon, fix_3d)
-        if verdict is not FixVerdict.ACCEPTED:
-            if verdict in _OUTLIERS:
-                if not self.fixes_discarded:  # one report per episode, not one per fix
-                    self._event(t, EventKind.INFO, f"GPS fixes discarded as outliers ({verdict.value}: "
-                                f"{lat:.7f}, {lon:.7f})", SEVERITY_WARNING, verdict=verdict.value)
-                self.fixes_discarded += 1
-            return
-        if self.fixes_discarded:
-            self._event(t, EventKind.INFO, f"GPS fixes accepted again after {self.fixes_discarded} outliers",
-                        SEVERITY_NOTICE, discarded=self.fixes_discarded)
-            self.fixes_discarded = 0
-        if self.frame is None:
-            self.frame = LocalFrame(lat, lon)
-        self.last_fix_t = t
-        if repeat and self.fix_lat == lat and self.fix_lon == lon:
-            return  # keeps the GPS counted as good, but stale data must not pull the estimate back
-        self.fix_lat, self.fix_lon = lat, lon
-        self.extrapolator.reset(*self.frame.to_local(lat, lon))
-
-    def _reorigin(self, lat0: float, lon0: float) -> None:
-        """Fix the local frame at a new reference (per mission), keeping the boat where it is."""
-        assert self.frame is not None
-        self.frame = LocalFrame(lat0, lon0)
-        self.extrapolator.rebase(*self.frame.to_local(self.fix_lat, self.fix_lon))
-        north, east = self.extrapolator.north, self.extrapolator.east
-        if self._g.lever_arm:
-            heading = 0.0 if math.isnan(self.sensors.yaw) else self.sensors.yaw
-            dn, de = antenna_offset_ne(heading, self._g.antenna_x, self._g.antenna_y)
-            north, east = north - dn, east - de
-        self.north, self.east = north, east
+    @property
+    def est(self) -> Estimate:
+        """The latest estimate (the last step's, or as a request since has moved the frame or home)."""
+        return self.estimator.estimate
 
     # ------------------------------------------------------------------ health, faults, RC override
     def _check_health(self, t: float) -> None:
         # During RC override the actuators follow the RC node, not our (unsent) orders: no lag check then.
         ours = not self.rc_override
-        triggers = self.faults.triggers(t, self.sensors, self._g.limits, self.last_fix_t, self.gcs_last_t,
+        triggers = self.faults.triggers(t, self.sensors, self._g.limits, self.est.last_fix_t, self.gcs_last_t,
                                         self.estop_latched, self.rudder_cmd if ours else None,
                                         self.throttle_cmd if ours else None)
         link_loss_faults = self._g.gcs_loss_action == LINK_LOSS_FAULT
@@ -350,12 +265,12 @@ class AutopilotCore:
         shows as not ready and what an Auto refusal says."""
         reasons = []
         missing = self.faults.core_missing(self.sensors, t, self._g.limits.sensor_timeout)
-        if self.last_fix_t is None:
+        if self.est.last_fix_t is None:
             reasons.append(WAITING_FOR_GPS)
             missing = [name for name in missing if name != "gps"]
         if missing:
             reasons.append(f"core subsystems not ready: {', '.join(missing)}")
-        if self.last_fix_t is not None and not self.position_fix and "gps" not in missing:
+        if self.est.last_fix_t is not None and not self.est.position_fix and "gps" not in missing:
             reasons.append("no GPS position fix")
         blocking = self.active_triggers
         if self._g.gcs_loss_action != LINK_LOSS_FAULT:
@@ -376,7 +291,7 @@ class AutopilotCore:
             return ""   # start_mission began it just before entering Auto
         if interrupted and self.next_start_seq is None and self.sequence_revision == self.mission.revision:
             # A mission left for Hold, Guided or Manual resumes at its current waypoint, on its leg.
-            self._apply_actions(t, self.sequencer.jump_to(self.sequencer.current_seq, (self.north, self.east),
+            self._apply_actions(t, self.sequencer.jump_to(self.sequencer.current_seq, (self.est.north, self.est.east),
                                                           self._g.loop))
             return ""
         first, self.next_start_seq = self.next_start_seq or 0, None
@@ -403,7 +318,7 @@ class AutopilotCore:
                 switch_distance = math.inf if switch else 0.0
         if switch_distance is None:
             switch_distance = self._switch_distance(wp0_n, wp0_e, wp1_n, wp1_e)
-        actions = self.sequencer.update(self.north, self.east, switch_distance, self._g.loop)
+        actions = self.sequencer.update(self.est.north, self.est.east, switch_distance, self._g.loop)
         if actions:
             if any(action.kind is ActionKind.REACHED for action in actions):
                 self.capture_until = t + self._g.capture_time
@@ -420,19 +335,19 @@ class AutopilotCore:
         g = self._g
         wp0_n, wp0_e, wp1_n, wp1_e = leg
         length = math.hypot(wp1_n - wp0_n, wp1_e - wp0_e)
-        if not g.corner_plans or not self.position_fix or length < LEG_MARGIN_M:
+        if not g.corner_plans or not self.est.position_fix or length < LEG_MARGIN_M:
             return None, False
         t_n, t_e = (wp1_n - wp0_n) / length, (wp1_e - wp0_e) / length
-        to_go = (wp1_n - self.north) * t_n + (wp1_e - self.east) * t_e - self.ground_speed * g.corner_lead
+        to_go = (wp1_n - self.est.north) * t_n + (wp1_e - self.est.east) * t_e - self.est.ground_speed * g.corner_lead
         following = self.sequencer.following_waypoint() if to_go <= CORNER_LOOKOUT_M else None
         if following is None:
             return None, False
-        plan = corner_plan(port_turn((wp0_n, wp0_e), (wp1_n, wp1_e), following), self.ground_speed, g.wheelbase)
+        plan = corner_plan(port_turn((wp0_n, wp0_e), (wp1_n, wp1_e), following), self.est.ground_speed, g.wheelbase)
         if plan is None or not plan.fits(length, math.hypot(following[0] - wp1_n, following[1] - wp1_e)):
             return None, False
         if to_go > plan.departure_m:
             return None, True
-        course_offset = math.remainder(math.atan2(self.v_east, self.v_north) - math.atan2(t_e, t_n), math.tau)
+        course_offset = math.remainder(math.atan2(self.est.v_east, self.est.v_north) - math.atan2(t_e, t_n), math.tau)
         if abs(self.crosstrack) > CORNER_MAX_OFFSET_M or abs(course_offset) > CORNER_MAX_COURSE_OFFSET:
             return None, False
         return CornerManoeuvre(plan, t, leg, (wp1_n, wp1_e, following[0], following[1])), False
@@ -444,14 +359,14 @@ class AutopilotCore:
         if following is None:
             return g.switch_dist
         turn = heading_change((wp0_n, wp0_e), (wp1_n, wp1_e), following)
-        anticipated = anticipated_switch_distance(turn, self.ground_speed, g.min_turn_radius, g.turn_lead)
+        anticipated = anticipated_switch_distance(turn, self.est.ground_speed, g.min_turn_radius, g.turn_lead)
         return max(g.switch_dist, min(anticipated, 0.5 * math.hypot(wp1_n - wp0_n, wp1_e - wp0_e)))
 
     def begin_return(self, t: float) -> str:
-        if self.home is None or self.frame is None:
+        if self.est.home is None or self.estimator.frame is None:
             return "no home position"
-        home_n, home_e = self.frame.to_local(*self.home)
-        self.return_leg = (self.north, self.east, home_n, home_e)
+        home_n, home_e = self.estimator.frame.to_local(*self.est.home)
+        self.return_leg = (self.est.north, self.est.east, home_n, home_e)
         self._event(t, EventKind.INFO, "Returning home", SEVERITY_NOTICE)
         return ""
 
@@ -460,7 +375,7 @@ class AutopilotCore:
             return NEUTRAL
         wp0_n, wp0_e, home_n, home_e = self.return_leg
         if math.hypot(home_n - wp0_n, home_e - wp0_e) < self._g.switch_dist or \
-                math.hypot(home_n - self.north, home_e - self.east) <= self._g.switch_dist:
+                math.hypot(home_n - self.est.north, home_e - self.est.east) <= self._g.switch_dist:
             if self.mission_returning:
                 self.mission_complete = True
                 self._event(t, EventKind.MISSION_COMPLETE, "Mission complete: home reached", SEVERITY_INFO,
@@ -475,12 +390,12 @@ class AutopilotCore:
         if self.goto_target is None:
             return NEUTRAL
         target_n, target_e = self.goto_target
-        distance = math.hypot(target_n - self.north, target_e - self.east)
+        distance = math.hypot(target_n - self.est.north, target_e - self.est.east)
         if self.goto_arrived:
             if distance <= STATION_DRIFT_FACTOR * self._g.switch_dist:
                 return NEUTRAL
             self.goto_arrived = False
-            self.goto_origin = (self.north, self.east)
+            self.goto_origin = (self.est.north, self.est.east)
             self._event(t, EventKind.INFO, f"Drifted {distance:.0f} m from the go-to point; going back",
                         SEVERITY_INFO)
         elif distance <= self._g.switch_dist:
@@ -496,37 +411,37 @@ class AutopilotCore:
         """Rudder and throttle for the leg wp0 -> wp1; `capture`: the boat is turning onto it (turns.py)."""
         g = self._g
         self.steer_leg = (wp0_n, wp0_e, wp1_n, wp1_e)
-        if not self.position_fix:
+        if not self.est.position_fix:
             self.a_cmd = 0.0
             return Demand(0.0, self._throttle())
         if math.hypot(wp1_n - wp0_n, wp1_e - wp0_e) < 1e-6:
-            wp0_n, wp0_e = self.north, self.east  # degenerate leg: head straight for the target
+            wp0_n, wp0_e = self.est.north, self.est.east  # degenerate leg: head straight for the target
             if math.hypot(wp1_n - wp0_n, wp1_e - wp0_e) < 1e-6:
                 return Demand(0.0, self._throttle())
-        aim = aim_point(self.north, self.east, wp0_n, wp0_e, wp1_n, wp1_e,
-                        self.ground_speed, g.t_star, g.m_star, g.tan_intercept)
+        aim = aim_point(self.est.north, self.est.east, wp0_n, wp0_e, wp1_n, wp1_e,
+                        self.est.ground_speed, g.t_star, g.m_star, g.tan_intercept)
         self.aim = (aim.north, aim.east)
         self.crosstrack = aim.crosstrack
-        self.distance_to_wp = math.hypot(wp1_n - self.north, wp1_e - self.east)
-        self.target_bearing = math.atan2(wp1_e - self.east, wp1_n - self.north)
-        self.a_cmd, self.aim_behind = lateral_acceleration(self.north, self.east, self.v_north, self.v_east,
+        self.distance_to_wp = math.hypot(wp1_n - self.est.north, wp1_e - self.est.east)
+        self.target_bearing = math.atan2(wp1_e - self.est.east, wp1_n - self.est.north)
+        self.a_cmd, self.aim_behind = lateral_acceleration(self.est.north, self.est.east, self.est.v_north, self.est.v_east,
                                                            aim.north, aim.east, self.aim_behind)
         if capture and not self.aim_behind:
             length = math.hypot(wp1_n - wp0_n, wp1_e - wp0_e)
-            a_capture = capture_acceleration(aim.crosstrack, self.v_north, self.v_east,
+            a_capture = capture_acceleration(aim.crosstrack, self.est.v_north, self.est.v_east,
                                              (wp1_n - wp0_n) / length, (wp1_e - wp0_e) / length)
             if abs(a_capture) > abs(self.a_cmd):
                 self.a_cmd = a_capture
         water = self.sensors.water_speed_mps
-        rudder = rudder_command(self.a_cmd, self.yaw_rate, self.ground_speed,
-                                self.ground_speed if math.isnan(water) else water,
+        rudder = rudder_command(self.a_cmd, self.est.yaw_rate, self.est.ground_speed,
+                                self.est.ground_speed if math.isnan(water) else water,
                                 g.wheelbase, g.k_yaw_rate, g.max_rudder)
         return Demand(rudder, self._throttle())
 
     def _throttle(self) -> float:
         g = self._g
         if self.speed_setpoint is not None:
-            measured = self.ground_speed if self.speed_over_ground else self.sensors.water_speed_mps
+            measured = self.est.ground_speed if self.speed_over_ground else self.sensors.water_speed_mps
             return self.speed_controller.throttle(self.speed_setpoint, measured, NOMINAL_DT,
                                                   g.spd_kp, g.spd_ki, g.spd_ff)
         if self.mission_throttle_override is not None:
@@ -540,15 +455,15 @@ class AutopilotCore:
         return ""
 
     def _resolve_points(self, items: tuple[MissionItem, ...]) -> list[tuple[float, float] | None]:
-        assert self.frame is not None
+        assert self.estimator.frame is not None
         points: list[tuple[float, float] | None] = []
         for item in items:
             if item.command != CMD_NAV_WAYPOINT:
                 points.append(None)
             elif item.frame in GLOBAL_FRAMES:
-                points.append(self.frame.to_local(item.x, item.y))
+                points.append(self.estimator.frame.to_local(item.x, item.y))
             elif item.frame == MissionFrame.LOCAL_OFFSET_NED:
-                points.append((self.north + item.x, self.east + item.y))
+                points.append((self.est.north + item.x, self.est.east + item.y))
             else:
                 points.append((item.x, item.y))
         return points
@@ -557,10 +472,10 @@ class AutopilotCore:
         items = self.mission.items()
         if not any(item.command in (CMD_NAV_WAYPOINT, CMD_NAV_RETURN_TO_LAUNCH) for item in items[first_seq:]):
             return "the mission has no waypoint to go to"
-        if self.frame is None:
+        if self.estimator.frame is None:
             return "no GPS position fix yet"
-        if self.home is not None:
-            self._reorigin(*self.home)  # local frame and LOCAL_NED items are relative to home
+        if self.est.home is not None:
+            self.estimator.reorigin(*self.est.home, self.sensors.yaw)  # local frame and LOCAL_NED items are relative to home
         points = self._resolve_points(items)
         self.speed_setpoint = None
         self.mission_throttle_override = None
@@ -569,7 +484,7 @@ class AutopilotCore:
         self.corner = None
         self.mission_complete = self.mission_returning = False
         self._progress_revision = self.mission.revision
-        actions = self.sequencer.start(items, points, (self.north, self.east), first_seq, self._g.loop,
+        actions = self.sequencer.start(items, points, (self.est.north, self.est.east), first_seq, self._g.loop,
                                        self._g.init_point)
         self.sequence_revision = self.mission.revision
         self.mission_interrupted = False
@@ -696,7 +611,7 @@ class AutopilotCore:
         if not 0 <= seq < len(items):
             return self._refuse(t, Refusal.INVALID, f"no mission item {seq} (mission has {len(items)})")
         if self.sequencer.active and self.mode.mode is Mode.AUTO:
-            self._apply_actions(t, self.sequencer.jump_to(seq, (self.north, self.east), self._g.loop))
+            self._apply_actions(t, self.sequencer.jump_to(seq, (self.est.north, self.est.east), self._g.loop))
         else:
             self.next_start_seq = seq  # used when Auto is next entered
             self._event(t, EventKind.MISSION_CURRENT, f"Waypoint {item_number(seq)} will be first", SEVERITY_INFO, seq=seq)
@@ -745,15 +660,15 @@ class AutopilotCore:
 
     def set_home(self, t: float, lat_deg: float | None, lon_deg: float | None) -> CommandResult:
         if lat_deg is None and lon_deg is None:
-            if not self.position_fix or self.frame is None:
+            if not self.est.position_fix or self.estimator.frame is None:
                 return self._refuse(t, Refusal.TEMPORARILY_REJECTED, "no GPS position fix to use as home")
-            lat_deg, lon_deg = self.frame.to_global(self.north, self.east)
+            lat_deg, lon_deg = self.estimator.frame.to_global(self.est.north, self.est.east)
         elif lat_deg is None or lon_deg is None:
             return self._refuse(t, Refusal.INVALID, "home needs both latitude and longitude")
         if not (math.isfinite(lat_deg) and math.isfinite(lon_deg)) or abs(lat_deg) > 90 or abs(lon_deg) > 180 \
                 or (lat_deg == 0.0 and lon_deg == 0.0):
             return self._refuse(t, Refusal.INVALID, f"home {lat_deg}, {lon_deg} is not a valid position")
-        self.home = (float(lat_deg), float(lon_deg))
+        self.estimator.set_home(float(lat_deg), float(lon_deg))
         self._event(t, EventKind.INFO, f"Home set to {lat_deg:.7f}, {lon_deg:.7f}", SEVERITY_INFO)
         return CommandResult.ok()
 
@@ -766,8 +681,8 @@ class AutopilotCore:
         reason = self.auto_readiness(t)
         if reason:
             return self._refuse(t, Refusal.TEMPORARILY_REJECTED, reason)
-        target = self.frame.to_local(lat_deg, lon_deg)
-        distance = math.hypot(target[0] - self.north, target[1] - self.east)
+        target = self.estimator.frame.to_local(lat_deg, lon_deg)
+        distance = math.hypot(target[0] - self.est.north, target[1] - self.est.east)
         if distance > self._g.goto_max_dist:
             return self._refuse(t, Refusal.DENIED, f"go-to point is {distance:.0f} m away, farther than "
                                 f"GOTO_MAX_DIST {self._g.goto_max_dist:g} m")
@@ -775,7 +690,7 @@ class AutopilotCore:
             result = self._switch_mode(t, Mode.GUIDED, "Mode guided (go to)")
             if not result.accepted:
                 return self._refuse(t, result.refusal, result.reason)
-        self.goto_target, self.goto_origin, self.goto_arrived = target, (self.north, self.east), False
+        self.goto_target, self.goto_origin, self.goto_arrived = target, (self.est.north, self.est.east), False
         self._event(t, EventKind.INFO, f"Going to {lat_deg:.7f}, {lon_deg:.7f} ({distance:.0f} m), "
                     "then keeping station", SEVERITY_INFO)
         return CommandResult.ok()
@@ -804,8 +719,8 @@ class AutopilotCore:
     def snapshot(self) -> VehicleSnapshot:
         s, t, g = self.sensors, self.t, self._g
         timeout = g.limits.sensor_timeout
-        if self.frame is not None and not math.isnan(self.north):
-            lat, lon = self.frame.to_global(self.north, self.east)
+        if self.estimator.frame is not None and not math.isnan(self.est.north):
+            lat, lon = self.estimator.frame.to_global(self.est.north, self.est.east)
         else:
             lat = lon = math.nan
         mission_state = self._mission_state()
@@ -817,14 +732,14 @@ class AutopilotCore:
         return VehicleSnapshot(
             t=t, mode=self.mode.mode, actuators_enabled=self.armed and self.mode.actuators_live,
             fault_reasons=self.fault_reasons if self.mode.mode is Mode.FAULT else (),
-            rc_override=self.rc_override, lat_deg=lat, lon_deg=lon, north_m=self.north, east_m=self.east,
-            position_fix=self.position_fix, gps_fix_type=fix_type, satellites=s.satellites, hdop=s.hdop,
-            heading_rad=s.yaw, roll_rad=s.roll, pitch_rad=s.pitch, yaw_rate_rps=self.yaw_rate,
-            body_rates_rps=rates, course_rad=self.course, ground_speed_mps=self.ground_speed,
+            rc_override=self.rc_override, lat_deg=lat, lon_deg=lon, north_m=self.est.north, east_m=self.est.east,
+            position_fix=self.est.position_fix, gps_fix_type=fix_type, satellites=s.satellites, hdop=s.hdop,
+            heading_rad=s.yaw, roll_rad=s.roll, pitch_rad=s.pitch, yaw_rate_rps=self.est.yaw_rate,
+            body_rates_rps=rates, course_rad=self.est.course, ground_speed_mps=self.est.ground_speed,
             water_speed_mps=s.water_speed_mps, rudder_angle_rad=s.rudder_angle_rad,
             rudder_command_rad=self.rudder_cmd if self.rudder_cmd is not None else math.nan,
             throttle_command=self.throttle_cmd if self.throttle_cmd is not None else 0.0,
-            prop_rpm=s.prop_rpm, home=self.home, mission_current=self.sequencer.current_seq,
+            prop_rpm=s.prop_rpm, home=self.est.home, mission_current=self.sequencer.current_seq,
             mission_count=len(self.mission.items()), crosstrack_m=self.crosstrack,
             distance_to_waypoint_m=self.distance_to_wp, target_bearing_rad=self.target_bearing,
             aim_point_ne=self.aim, lateral_accel_cmd=self.a_cmd,
@@ -862,11 +777,11 @@ class AutopilotCore:
         return MissionState.PAUSED
 
     def _active_leg(self) -> ActiveLeg | None:
-        if self.steer_leg is None or self.frame is None:
+        if self.steer_leg is None or self.estimator.frame is None:
             return None
         from_n, from_e, to_n, to_e = self.steer_leg
-        return ActiveLeg(from_n, from_e, to_n, to_e, *self.frame.to_global(from_n, from_e),
-                         *self.frame.to_global(to_n, to_e))
+        return ActiveLeg(from_n, from_e, to_n, to_e, *self.estimator.frame.to_global(from_n, from_e),
+                         *self.estimator.frame.to_global(to_n, to_e))
 
     def _drive_throttle(self) -> float:
         """What the ACS300 was last ordered: by the RC node while it overrides, else by this core."""

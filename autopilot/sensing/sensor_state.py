@@ -1,6 +1,8 @@
 """The latest value of every sensor on the bus, each with the time it arrived, and subsystem health.
 
 `SensorState.apply(t, decoded)` takes one `canbus.frames.Decoded`; nothing here decodes bytes.
+`apply_frames` takes one control step's frames and returns what they brought that the estimator
+consumes once (`SensorNews`).
 Health follows the 2015 firmware: a subsystem is *enabled* while any of its frames arrived within
 SENSOR_TIMEOUT and *active* while valid data did (for the rudder: calibrated, not calibrating, no
 error; for the propeller drive: heartbeats and not booting; for the RC node: in manual override).
@@ -34,6 +36,14 @@ KELVIN = 273.15
 SOLAR_DC_SOURCE = 21   # 127173 DC source id of solar array 1, the only one the firmware keeps
 
 
+@dataclass(frozen=True, slots=True)
+class SensorNews:
+    """What one step's frames brought that is consumed once: fresh IMU rates, a fresh GPS position."""
+
+    imu_rates: bool
+    gps_fix: bool
+
+
 @dataclass(slots=True)
 class NodeStatus:
     """Latest 0x090 STATUS of one node."""
@@ -56,7 +66,7 @@ class SensorState:
         self.rc_manual_t = NEVER     # time of the latest RC node STATUS if it said manual, else NEVER
         # GPS
         self.gps_fix_t = NEVER        # time of the latest not-yet-consumed 129025 position
-        self.gps_fix_new = False
+        self._gps_fix_new = False     # since the start of the step's frames
         self.gps_fix_repeat = False   # same lat/lon as the previous fix: stale data or a boat at rest
         self.lat_deg = math.nan
         self.lon_deg = math.nan
@@ -73,7 +83,7 @@ class SensorState:
         # IMU (Tokimec)
         self.yaw = self.pitch = self.roll = math.nan
         self.rate_x = self.rate_y = self.rate_z = math.nan
-        self.imu_rates_new = False
+        self._imu_rates_new = False
         self.accel_x = self.accel_y = self.accel_z = math.nan
         self.tok_lat = self.tok_lon = self.tok_est_lat = self.tok_est_lon = math.nan   # 0x108 / 0x109, rad
         self.tok_course = self.tok_speed = self.tok_mag_bearing = math.nan             # 0x10A
@@ -111,12 +121,15 @@ class SensorState:
             handler(self, t, decoded)
 
     def apply_frames(self, t: float, frames: Iterable[can.Message],
-                     decode: Callable[[can.Message], Decoded | None]) -> None:
-        """`apply` each frame that `decode` turns into a `Decoded` (refused frames are the decoder's to count)."""
+                     decode: Callable[[can.Message], Decoded | None]) -> SensorNews:
+        """`apply` each frame that `decode` turns into a `Decoded` (refused frames are the decoder's to
+        count); what they brought that is new."""
+        self._imu_rates_new = self._gps_fix_new = False
         for msg in frames:
             decoded = decode(msg)
             if decoded is not None:
                 self.apply(t, decoded)
+        return SensorNews(self._imu_rates_new, self._gps_fix_new)
 
     def _seen(self, name: str, t: float, valid: bool) -> None:
         self.last_seen[name] = t
@@ -152,7 +165,7 @@ class SensorState:
             self.gps_fix_repeat = lat == self.lat_deg and lon == self.lon_deg
             self.lat_deg, self.lon_deg = float(lat), float(lon)
             self.gps_fix_t = t
-            self.gps_fix_new = True
+            self._gps_fix_new = True
 
     def _cog_sog(self, t: float, d: Decoded) -> None:
         cog, sog = d.fields.get("cog"), d.fields.get("sog")
@@ -183,7 +196,7 @@ class SensorState:
 
     def _imu_rates(self, t: float, d: Decoded) -> None:
         self.rate_x, self.rate_y, self.rate_z = d.fields["x_rate"], d.fields["y_rate"], d.fields["z_rate"]
-        self.imu_rates_new = True
+        self._imu_rates_new = True
         self.last_seen["imu"] = self.last_valid["imu"] = t
 
     def _imu_accel(self, t: float, d: Decoded) -> None:
