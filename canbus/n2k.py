@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import threading
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from functools import cache
@@ -97,6 +98,9 @@ def _check_header(pgn: int, source: int, priority: int, destination: int) -> Non
 # Module-wide: the encoder and the 127173 counter only hold the rolling fast-packet sequence id.
 _encoder = create_encoder(N2KFormat.PYTHON_CAN, units="si")
 _dc_source_sequences = itertools.cycle(range(8))
+# nmea2000's backend codec is one native object per process that refuses concurrent use ("Already
+# borrowed"): runs in threads (a threaded sweep worker) take turns.
+_codec_lock = threading.Lock()
 
 
 class PgnEncoder:
@@ -141,7 +145,8 @@ class PgnEncoder:
         message = NMEA2000Message(PGN=self.pgn, id=self._name, priority=self.priority, source=self.source,
                                   destination=self.destination, fields=message_fields)
         try:
-            return _encoder.encode(message)
+            with _codec_lock:
+                return _encoder.encode(message)
         except (ValueError, TypeError) as exc:
             raise N2kEncodeError(f"PGN {self.pgn}: {exc}") from exc
 
@@ -240,5 +245,6 @@ class N2kReceiver:
                 return dc_source.decode_payload(payload)
             except dc_source.DcSourceError:
                 return None
-        message = backend.decode(pgn, payload, source, destination, priority, units="si")
+        with _codec_lock:
+            message = backend.decode(pgn, payload, source, destination, priority, units="si")
         return None if message is None else _plain_fields(message)
