@@ -25,6 +25,28 @@ class Mode(enum.Enum):
     GUIDED = "guided"   # go to a point the ground station names, then keep station there
     FAULT = "fault"     # rudder centred then disabled, propeller disabled; leave via MANUAL only
 
+    @property
+    def is_autopilot_mode(self) -> bool:
+        """The controller steers: faults stop the boat, locked parameters and the mission stay fixed."""
+        return self in _AUTOPILOT_MODES
+
+    @property
+    def has_manual_input(self) -> bool:
+        """Rudder and throttle come from the operator."""
+        return self is Mode.MANUAL
+
+    @property
+    def requires_position(self) -> bool:
+        return self in _AUTOPILOT_MODES
+
+    @property
+    def actuators_live(self) -> bool:
+        """The mode drives the actuators (reported as "armed" when enabled): all but Fault."""
+        return self is not Mode.FAULT
+
+
+_AUTOPILOT_MODES = frozenset({Mode.AUTO, Mode.RETURN, Mode.GUIDED})
+
 
 class Refusal(enum.Enum):
     """Why a request was not carried out; the MAVLink layer maps these onto MAV_RESULT codes."""

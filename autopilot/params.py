@@ -154,7 +154,7 @@ class ParameterStore:
         if not spec.minimum <= value <= spec.maximum:
             return f"{name}: value {value:g} out of range {spec.minimum:g}..{spec.maximum:g} {spec.units}".rstrip()
         # Return and Guided navigate autonomously too, so they lock the same parameters as Auto.
-        if spec.locked_in_auto and mode in (Mode.AUTO, Mode.RETURN, Mode.GUIDED) and value != self._values[i]:
+        if spec.locked_in_auto and mode.is_autopilot_mode and value != self._values[i]:
             return f"{name} cannot be changed in {mode.value} mode"
         return ""
 

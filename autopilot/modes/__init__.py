@@ -1,1 +1,2 @@
-"""Modes as classes with enter/exit/update (after ArduPilot Rover `mode.h`), see `modes.behaviours`."""
+"""The modes as ArduPilot Rover's `mode.h` has them (enter / update / exit, attribute queries): the base
+and Manual, Hold and Fault in `behaviours`, Auto, Return and Guided in their own modules."""

@@ -1,16 +1,26 @@
-"""The six SeaSlug modes. Each answers questions about itself (reporting asks the mode, never the
-number) and, every step, says what the actuators should do: a `Demand` of rudder (rad, + = port) and
-throttle (-1..1), where None means "do not command this actuator".
+"""The SeaSlug modes, as ArduPilot Rover's `mode.h` has them: each mode is entered (`enter`, which may
+refuse), updated once per step (`update`, the actuator `Demand`) and left (`exit`, its cleanup), and
+answers questions about itself (`is_autopilot_mode`, `has_manual_input`, `requires_position`), which
+come from the one mode table, `autopilot.api.Mode`.
 
-Modes act on a `Vehicle` (the core) through the small set of methods named in `Vehicle` below.
+A `Demand` is rudder (rad, + = port) and throttle (-1..1), where None means "do not command this
+actuator". Modes act on a `Vehicle` (the core) through the small set of members named below.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
-from autopilot.api import CommandResult, Mode, Refusal
+from autopilot.api import CommandResult, EventKind, Mode, Refusal
+
+if TYPE_CHECKING:
+    from autopilot.estimation.estimator import Estimate, Estimator
+    from autopilot.guidance.navigator import Leg, Navigator
+    from autopilot.guidance.throttle import Throttle
+    from autopilot.mission.store import Mission
+    from autopilot.sensing.sensor_state import SensorState
+    from autopilot.settings import Settings
 
 RUDDER_CENTRED_RAD = 0.03        # the rudder node's own dead band
 FAULT_CENTRING_TIMEOUT_S = 5.0   # stop ordering the rudder after this even if it never reports centred
@@ -26,22 +36,44 @@ NEUTRAL = Demand(0.0, 0.0)
 
 
 class Vehicle(Protocol):
+    """What a mode may use of the core."""
+
+    mode: ModeBehaviour
+    settings: Settings
+    sensors: SensorState
+    mission: Mission
+    estimator: Estimator
+    navigator: Navigator
+    throttle: Throttle
+
+    @property
+    def est(self) -> Estimate: ...
+    def readiness(self, t: float, require_armed: bool = True) -> str: ...
     def manual_demand(self, t: float) -> Demand: ...
-    def auto_readiness(self, t: float, require_armed: bool = True) -> str: ...
-    def begin_mission(self, t: float) -> str: ...
-    def follow_mission(self, t: float) -> Demand: ...
-    def begin_return(self, t: float) -> str: ...
-    def follow_return(self, t: float) -> Demand: ...
-    def follow_guided(self, t: float) -> Demand: ...
     def measured_rudder(self) -> float: ...
+    def switch_mode(self, t: float, mode: Mode, text: str, severity: int = ...) -> CommandResult: ...
+    def event(self, t: float, kind: EventKind, text: str, severity: int, **data) -> None: ...
 
 
 class ModeBehaviour:
     mode: Mode
-    requires_position = False
-    is_autopilot_mode = False
-    has_manual_input = False
-    actuators_live = True     # reported as "armed"
+
+    @property
+    def is_autopilot_mode(self) -> bool:
+        return self.mode.is_autopilot_mode
+
+    @property
+    def has_manual_input(self) -> bool:
+        return self.mode.has_manual_input
+
+    @property
+    def requires_position(self) -> bool:
+        return self.mode.requires_position
+
+    @property
+    def actuators_live(self) -> bool:
+        """Reported as "armed"."""
+        return self.mode.actuators_live
 
     def enter(self, vehicle: Vehicle, t: float) -> CommandResult:
         return CommandResult.ok()
@@ -53,9 +85,21 @@ class ModeBehaviour:
         raise NotImplementedError
 
 
+def steer(v: Vehicle, leg: Leg, capture: bool = False) -> Demand:
+    """Guidance on `leg` (`capture`: turning onto it), then its rudder and the throttle demand."""
+    est, water = v.est, v.sensors.water_speed_mps
+    v.navigator.steer(est, leg, capture)
+    return Demand(v.navigator.rudder(est, water), v.throttle.demand(est, water))
+
+
+def readiness_refusal(vehicle: Vehicle, t: float, require_armed: bool = True) -> CommandResult | None:
+    """The autopilot modes' entry rule: the core subsystems ready (and armed), else not yet."""
+    reason = vehicle.readiness(t, require_armed)
+    return CommandResult.refused(Refusal.TEMPORARILY_REJECTED, reason) if reason else None
+
+
 class ManualMode(ModeBehaviour):
     mode = Mode.MANUAL
-    has_manual_input = True
 
     def update(self, vehicle: Vehicle, t: float) -> Demand:
         return vehicle.manual_demand(t)
@@ -68,65 +112,10 @@ class HoldMode(ModeBehaviour):
         return NEUTRAL
 
 
-def _enter_navigating(vehicle: Vehicle, t: float, begin) -> CommandResult:
-    """Auto and Return: the core subsystems must be ready and the route must start, else not yet."""
-    reason = vehicle.auto_readiness(t) or begin(t)
-    if reason:
-        return CommandResult.refused(Refusal.TEMPORARILY_REJECTED, reason)
-    return CommandResult.ok()
-
-
-class AutoMode(ModeBehaviour):
-    mode = Mode.AUTO
-    requires_position = True
-    is_autopilot_mode = True
-
-    def enter(self, vehicle: Vehicle, t: float) -> CommandResult:
-        return _enter_navigating(vehicle, t, vehicle.begin_mission)
-
-    def update(self, vehicle: Vehicle, t: float) -> Demand:
-        return vehicle.follow_mission(t)
-
-
-class ReturnMode(ModeBehaviour):
-    mode = Mode.RETURN
-    requires_position = True
-    is_autopilot_mode = True
-
-    def enter(self, vehicle: Vehicle, t: float) -> CommandResult:
-        return _enter_navigating(vehicle, t, vehicle.begin_return)
-
-    def update(self, vehicle: Vehicle, t: float) -> Demand:
-        return vehicle.follow_return(t)
-
-
-class GuidedMode(ModeBehaviour):
-    """Go to the point the ground station names, then keep station there; with no point, hold.
-
-    An autonomous mode under the thesis' rules (§2.7): entered only with the core subsystems enabled
-    and active and a position fix, faulted like Auto. It may be entered disarmed (QGC's Start Mission
-    selects Guided before it arms); the go-to point itself needs the actuators enabled.
-    """
-
-    mode = Mode.GUIDED
-    requires_position = True
-    is_autopilot_mode = True
-
-    def enter(self, vehicle: Vehicle, t: float) -> CommandResult:
-        reason = vehicle.auto_readiness(t, require_armed=False)
-        if reason:
-            return CommandResult.refused(Refusal.TEMPORARILY_REJECTED, reason)
-        return CommandResult.ok()
-
-    def update(self, vehicle: Vehicle, t: float) -> Demand:
-        return vehicle.follow_guided(t)
-
-
 class FaultMode(ModeBehaviour):
     """Rudder ordered to centre until it is there (or a timeout), then released; propeller stopped."""
 
     mode = Mode.FAULT
-    actuators_live = False
 
     def __init__(self) -> None:
         self.entered_t = -math.inf
@@ -144,7 +133,3 @@ class FaultMode(ModeBehaviour):
             self.rudder_released = centred or t - self.entered_t >= FAULT_CENTRING_TIMEOUT_S
         self.centre_ordered = True  # the centre order goes out at least once
         return Demand(None if self.rudder_released else 0.0, 0.0)
-
-
-def make_modes() -> dict[Mode, ModeBehaviour]:
-    return {m.mode: m for m in (ManualMode(), HoldMode(), AutoMode(), ReturnMode(), GuidedMode(), FaultMode())}
