@@ -14,7 +14,7 @@ HEARTBEAT and the 30 s STATUSTEXT):
   Measured 49.2 B/s (72.0 B/s signed), leaving room for commands, mission items and STATUSTEXT.
 - "full": everything at the rates QGC's ArduPilot plugin asks for (loopback / SITL). Measured
   1685 B/s (2310 B/s signed).
-The SeaSlug dialect messages keep the firmware's ground-station rates in "radio"
+The SeaSlug dialect messages (built in `seaslug_streams.py`) keep the firmware's ground-station rates in "radio"
 and "full": RUDDER_RAW, WSO100, DST800, TOKIMEC, NODE_STATUS, WAYPOINT_STATUS, BASIC_STATE2 1 Hz,
 MAIN_POWER 2 Hz. One that has no data yet (RUDDER_RAW before 0x080, TOKIMEC before IMU attitude) is
 left out rather than sent as zeros.
@@ -25,24 +25,16 @@ from __future__ import annotations
 import math
 from typing import Any, Callable
 
-from autopilot.api import MissionState, Mode, NodeReport, VehicleSnapshot
-from autopilot.health.faults import PRIMARY_ERROR_BITS
-from canbus.nodes import NodeId, PrimaryError, PrimaryStatus, RudderStatus
+from autopilot.api import MissionState, Mode, VehicleSnapshot
+from canbus.nodes import NodeId
 from mavlink_dialect import modes, units
 
 from .context import Outgoing, ServiceContext, seaslug_mode
 from .identity import IdentityService
+from .fields import INT16_UNKNOWN, UINT16_UNKNOWN, finite as _finite, int16 as _int16, milli as _milli
+from .seaslug_streams import SeaSlugStreams
 
-UINT16_UNKNOWN = 65535
-INT16_UNKNOWN = 32767
-UINT8_UNKNOWN = 255
 UINT64_MAX = (1 << 64) - 1
-INT8_UNKNOWN = 127
-LIMIT_SENSOR_ABSENT = 0xFF      # RUDDER_RAW: the rudder has no centre limit switch
-# Tokimec integer scales (seaslug.xml TOKIMEC): counts per rad, rad/s, m/s^2, m/s
-ANGLE_COUNTS, RATE_COUNTS, ACCEL_COUNTS, SPEED_COUNTS, LATLON_COUNTS = 2 ** 13, 2 ** 12, 2 ** 8, 2 ** 6, 2 ** 29
-# NODE_STATUS entries in field order (hil_*, imu_*, ...); the primary is this autopilot itself
-NODE_STATUS_NODES = (NodeId.HIL, NodeId.IMU, NodeId.POWER, NodeId.PRIMARY, NodeId.RC, NodeId.RUDDER)
 # health key -> SYS_STATUS sensor bits it stands for
 SENSOR_BITS = {
     "imu": ("MAV_SYS_STATUS_SENSOR_3D_GYRO", "MAV_SYS_STATUS_SENSOR_3D_ACCEL", "MAV_SYS_STATUS_SENSOR_3D_MAG"),
@@ -113,21 +105,12 @@ DATA_STREAMS: dict[str, tuple[str, ...]] = {
 }
 
 
-FLOAT32_MAX = 3.4028234e38
 
 
-def _finite(value: float, default: float = 0.0) -> float:
-    """A float field that must hold a number: `default` when unknown or not representable as float32."""
-    return value if math.isfinite(value) and abs(value) <= FLOAT32_MAX else default
 
 
-def _f32(value: float) -> float:
-    """A float field where NaN means unknown: NaN also for values float32 cannot hold."""
-    return value if abs(value) <= FLOAT32_MAX else math.nan
 
 
-def _int16(value: float, unknown: int) -> int:
-    return round(value) if math.isfinite(value) and abs(value) < INT16_UNKNOWN else unknown
 
 
 def _deg_e7(value: float, limit: float) -> int:
@@ -149,20 +132,8 @@ def _wrap_pi(angle: float) -> float:
     return math.remainder(angle, math.tau) if math.isfinite(angle) else 0.0
 
 
-def _counts(value: float, per_unit: int, bits: int = 16) -> int:
-    """An SI reading as the sensor's signed integer (saturating); 0 when unknown, as the firmware sent."""
-    if not math.isfinite(value):
-        return 0
-    top = (1 << (bits - 1)) - 1
-    scaled = value * per_unit  # may overflow to inf: compared before rounding
-    return top if scaled >= top else -top - 1 if scaled <= -top - 1 else round(scaled)
 
 
-def _milli(value: float, limit: int = UINT16_UNKNOWN - 1) -> int:
-    """Volts/amps -> mV/mA uint16, UINT16_MAX when unknown or out of range."""
-    if not math.isfinite(value) or value < 0 or value * 1000 > limit:
-        return UINT16_UNKNOWN
-    return round(value * 1000)
 
 
 class TelemetryService:
@@ -177,12 +148,10 @@ class TelemetryService:
             "VFR_HUD": self._vfr_hud, "NAV_CONTROLLER_OUTPUT": self._nav_controller_output,
             "MISSION_CURRENT": self._mission_current, "HOME_POSITION": self._home_position,
             "BATTERY_STATUS": self._battery_status, "SYSTEM_TIME": self._system_time,
-            "EXTENDED_SYS_STATE": self._extended_sys_state, "MAIN_POWER": self._main_power,
-            "WSO100": self._wso100, "DST800": self._dst800, "BASIC_STATE2": self._basic_state2,
-            "RUDDER_RAW": self._rudder_raw, "TOKIMEC": self._tokimec, "NODE_STATUS": self._node_status,
-            "WAYPOINT_STATUS": self._waypoint_status,
+            "EXTENDED_SYS_STATE": self._extended_sys_state,
             "CURRENT_MODE": lambda snap: [identity.current_mode(snap)],
             "HIGH_LATENCY2": self._high_latency2,
+            **SeaSlugStreams(ctx).builders(),
         }
         self.ids = {getattr(ctx.mavlink, f"MAVLINK_MSG_ID_{name}"): name for name in self.builders}
         self.default_intervals = {name: 1.0 / hz for name, hz in STREAM_SETS[stream_set].items()}
@@ -266,7 +235,7 @@ class TelemetryService:
         for bit_name in CONTROL_BITS:
             control |= getattr(m, bit_name)
         present |= control | m.MAV_SYS_STATUS_AHRS | m.MAV_SYS_STATUS_PREARM_CHECK
-        if snap.mode in (Mode.AUTO, Mode.RETURN, Mode.GUIDED):
+        if snap.mode.is_autopilot_mode:
             enabled |= control
         if snap.mode is not Mode.FAULT:
             health |= control
@@ -408,126 +377,9 @@ class TelemetryService:
             max(snap.mission_seq, 0) + self.ctx.profile.mission_seq_offset if snap.mission_count else 0,
             failures, 0, 0, 0)]
 
-    def _main_power(self, snap: VehicleSnapshot) -> list[Any]:
-        banks = {bank.name: bank for bank in snap.batteries}
-        electronics, actuators = banks.get("electronics"), banks.get("actuators")
-
-        def vi(bank):
-            return (_milli(bank.voltage_v), _milli(bank.current_a)) if bank else (UINT16_UNKNOWN, UINT16_UNKNOWN)
-
-        def solar(value):  # the firmware reports a negative charger reading (night) as 0
-            return _milli(0.0 if value < 0.0 else value)
-
-        return [self.ctx.mav.main_power_encode(*vi(electronics), *vi(actuators), solar(snap.solar_voltage_v),
-                                               solar(snap.solar_current_a))]
-
-    def _wso100(self, snap: VehicleSnapshot) -> list[Any]:
-        return [self.ctx.mav.wso100_encode(_f32(snap.wind_speed_mps), _f32(snap.wind_direction_rad),
-                                           _f32(snap.air_temp_c), _f32(snap.air_pressure_pa / 1000.0),
-                                           _f32(snap.air_humidity_pct))]
-
-    def _dst800(self, snap: VehicleSnapshot) -> list[Any]:
-        return [self.ctx.mav.dst800_encode(_f32(snap.water_speed_mps), _f32(snap.water_temp_c), _f32(snap.water_depth_m))]
-
-    def _basic_state2(self, snap: VehicleSnapshot) -> list[Any]:
-        """Each source's command is the muxed one while that source is in force, NaN/0 otherwise."""
-        rudder_mrad = _f32(snap.rudder_command_rad * 1000)
-        throttle = round(max(-1.0, min(1.0, _finite(snap.throttle_command))) * 1023)
-        auto = snap.mode in (Mode.AUTO, Mode.RETURN, Mode.GUIDED) and not snap.rc_override
-        primary = snap.mode is Mode.MANUAL and not snap.rc_override
-        secondary = snap.rc_override
-        north, east = snap.aim_point_ne
-        l2 = (_f32((north - snap.north_m) * 1000), _f32((east - snap.east_m) * 1000))
-        rpm = _int16(snap.prop_rpm, 0)
-        return [self.ctx.mav.basic_state2_encode(
-            rudder_mrad if auto else math.nan, rudder_mrad if primary else math.nan,
-            rudder_mrad if secondary else math.nan, rudder_mrad, _f32(snap.rudder_angle_rad),
-            throttle if auto else 0, throttle if primary else 0, throttle if secondary else 0, throttle,
-            rpm, _f32(snap.lateral_accel_cmd), *l2)]
-
-    def _rudder_raw(self, snap: VehicleSnapshot) -> list[Any]:
-        raw = snap.rudder_raw
-        if raw is None:
-            return []  # no 0x080 yet: zeros would read as a pot at its end stop
-        # Port and starboard limit values as the rudder node sent them (the firmware swapped them: QUIRK).
-        return [self.ctx.mav.rudder_raw_encode(raw.pot_adc, int(raw.port_limit_hit), LIMIT_SENSOR_ABSENT,
-                                               int(raw.starboard_limit_hit), raw.port_limit_adc,
-                                               raw.starboard_limit_adc)]
-
-    def _tokimec(self, snap: VehicleSnapshot) -> list[Any]:
-        if not math.isfinite(snap.heading_rad):
-            return []  # no Tokimec attitude received
-        p, q, r = snap.body_rates_rps
-        ax, ay, az = snap.accel_mps2
-        gps = snap.tokimec_gps
-        if gps is None:
-            lat = lon = est_lat = est_lon = course = speed = bearing = math.nan
-            status = 0
-        else:
-            lat, lon, est_lat, est_lon = gps.latitude_rad, gps.longitude_rad, gps.est_latitude_rad, gps.est_longitude_rad
-            course, speed, bearing, status = gps.course_rad, gps.speed_mps, gps.magnetic_bearing_rad, gps.status
-        return [self.ctx.mav.tokimec_encode(
-            _counts(snap.heading_rad, ANGLE_COUNTS), _counts(snap.pitch_rad, ANGLE_COUNTS),
-            _counts(snap.roll_rad, ANGLE_COUNTS), _counts(p, RATE_COUNTS), _counts(q, RATE_COUNTS),
-            _counts(r, RATE_COUNTS), _counts(ax, ACCEL_COUNTS), _counts(ay, ACCEL_COUNTS), _counts(az, ACCEL_COUNTS),
-            _counts(bearing, ANGLE_COUNTS), _counts(lat, LATLON_COUNTS, 32), _counts(lon, LATLON_COUNTS, 32),
-            _counts(est_lat, LATLON_COUNTS, 32), _counts(est_lon, LATLON_COUNTS, 32), _counts(course, ANGLE_COUNTS),
-            _counts(speed, SPEED_COUNTS), status - 0x10000 if status >= 0x8000 else status)]  # int16 field, uint16 word
-
-    def _node_status(self, snap: VehicleSnapshot) -> list[Any]:
-        """Each node's latest 0x090 words and health; a node silent for NODE_TIMEOUT reads as invalid."""
-        fields: list[int] = []
-        for node in NODE_STATUS_NODES:
-            if node is NodeId.PRIMARY:
-                fields += [*self._primary_words(snap), INT8_UNKNOWN, UINT8_UNKNOWN, UINT8_UNKNOWN]
-                continue
-            report = snap.nodes.get(int(node))
-            fields += _node_fields(report if report is not None and report.fresh else None)
-        return [self.ctx.mav.node_status_encode(*fields)]
-
-    @staticmethod
-    def _primary_words(snap: VehicleSnapshot) -> tuple[int, int]:
-        """This autopilot's own status and error words, in the firmware primary's bit layout."""
-        status = int(PrimaryStatus.AUTOMODE) if snap.mode in (Mode.AUTO, Mode.RETURN, Mode.GUIDED) else 0
-        errors = 0
-        for trigger in snap.active_faults:
-            errors |= int(PRIMARY_ERROR_BITS.get(trigger, 0))
-        if snap.rc_override:
-            errors |= PrimaryError.MANUAL_OVERRIDE
-        if snap.mode is Mode.RETURN:
-            errors |= PrimaryError.RTB_ENGAGED
-        rudder = snap.nodes.get(int(NodeId.RUDDER))
-        if rudder is not None and rudder.fresh:
-            if rudder.status & RudderStatus.CALIBRATING:
-                errors |= PrimaryError.RUDDER_CALIBRATING
-            elif not rudder.status & RudderStatus.CALIBRATED:
-                errors |= PrimaryError.RUDDER_UNCALIBRATED
-        return status, int(errors)
-
-    def _waypoint_status(self, snap: VehicleSnapshot) -> list[Any]:
-        leg = snap.active_leg
-        if leg is None:
-            return [self.ctx.mav.waypoint_status_encode(*(math.nan,) * 8)]
-        return [self.ctx.mav.waypoint_status_encode(
-            _f32(leg.from_lat_deg), _f32(leg.from_lon_deg), _f32(leg.from_north_m), _f32(leg.from_east_m),
-            _f32(leg.to_lat_deg), _f32(leg.to_lon_deg), _f32(leg.to_north_m), _f32(leg.to_east_m))]
-
 
 def _rc_receiver_healthy(snap: VehicleSnapshot) -> bool:
     """The receiver works while the RC node reports without errors. Its subsystem "active" means the
     transmitter holds manual override, which is a mode, not a health."""
     rc = snap.nodes.get(int(NodeId.RC))
     return rc is not None and rc.fresh and rc.errors == 0
-
-
-def _node_fields(report: NodeReport | None) -> list[int]:
-    """status, errors, temperature, load, voltage (0.1 V) of one NODE_STATUS entry; sentinels when unknown."""
-    if report is None:
-        return [0, 0, INT8_UNKNOWN, UINT8_UNKNOWN, UINT8_UNKNOWN]
-    temperature = report.temperature_c if report.temperature_c is not None and -128 <= report.temperature_c < 127 \
-        else INT8_UNKNOWN
-    load = report.cpu_load_pct if report.cpu_load_pct is not None and 0 <= report.cpu_load_pct < 255 else UINT8_UNKNOWN
-    volts = report.voltage_v
-    decivolts = round(volts * 10) if volts is not None and math.isfinite(volts) and 0 <= volts * 10 < 254.5 \
-        else UINT8_UNKNOWN
-    return [report.status & 0xFFFF, report.errors & 0xFFFF, temperature, load, decivolts]
