@@ -10,7 +10,7 @@
   whole process (plant included). The plant steps half a period after the shell's deadlines, as the
   plant process of SITL does not hold the autopilot's event loop at them.
 - `stream_figures`: downlink bytes per second of each telemetry stream set, by the MAVLink services
-  engineer's `autopilot.mavlink.bench_streams.measure`.
+  engineer's `evaluation.bench_streams.measure`.
 """
 from __future__ import annotations
 
@@ -165,7 +165,7 @@ def realtime_figures(seconds: float = 5.0) -> dict[str, float]:
 
 
 def stream_figures(seconds: float = 60.0) -> dict[str, float]:
-    from autopilot.mavlink.bench_streams import measure
+    from evaluation.bench_streams import measure
     from autopilot.mavlink.telemetry import STREAM_SETS
 
     return {f"mavlink_{stream_set}_bytes_per_s": sum(measure(stream_set, seconds)[0].values()) / seconds

@@ -1,6 +1,6 @@
 """Telemetry streams: messages built from the core's `VehicleSnapshot` alone, scheduled per stream set.
 
-Stream sets (Hz per message). Byte rates measured by `python -m autopilot.mavlink.bench_streams`
+Stream sets (Hz per message). Byte rates measured by `python -m evaluation.bench_streams`
 (MAVLink 2, unsigned / signed, navigating in Auto with every node and raw sensor reporting, including
 HEARTBEAT and the 30 s STATUSTEXT):
 - "radio": sized for a 57600-baud SiK radio (5760 B/s raw, about 3-4 kB/s usable after ECC and

@@ -1,6 +1,6 @@
 """Print the downlink byte rate of each telemetry stream set, per message, against its link budget.
 
-    python -m autopilot.mavlink.bench_streams [--seconds 120]
+    python -m evaluation.bench_streams [--seconds 120]
 
 The services tick at 100 Hz in simulated time on a real `AutopilotCore` whose snapshot is replaced by
 a representative navigating one (Auto, 3D fix, both battery banks, every node and raw sensor reporting),
@@ -18,9 +18,8 @@ from dataclasses import replace
 import mavlink_dialect
 from autopilot.api import ActiveLeg, Mode, NodeReport, RudderRaw, TokimecGps
 from autopilot.core import AutopilotCore
-
-from .services import MavlinkServices
-from .telemetry import STREAM_SETS
+from autopilot.mavlink.services import MavlinkServices
+from autopilot.mavlink.telemetry import STREAM_SETS
 
 TICK_S = 0.01
 SIGNATURE_BYTES = 13

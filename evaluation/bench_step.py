@@ -1,6 +1,6 @@
 """Benchmark: compute time of one `AutopilotCore.step` in lockstep with the plant, during a mission.
 
-    .venv/bin/python -m autopilot.bench_step [--seconds 300]
+    .venv/bin/python -m evaluation.bench_step [--seconds 300]
 
 Prints median, p99 and mean of core.step alone (and the share spent in the CAN decoder) as CPU time
 (process_time, so other load on a shared machine does not inflate it), and the lockstep speed-up over
