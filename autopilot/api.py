@@ -14,6 +14,8 @@ from typing import Protocol, Sequence
 
 import can
 
+from autopilot.estimation.current import UNKNOWN_CURRENT, CurrentEstimate
+
 
 class Mode(enum.Enum):
     """SeaSlug modes (thesis §2.5-2.7). MAVLink numbering lives in `mavlink_dialect.modes`."""
@@ -23,6 +25,7 @@ class Mode(enum.Enum):
     AUTO = "auto"       # L2+ mission following
     RETURN = "return"   # navigate to home, then hold
     GUIDED = "guided"   # go to a point the ground station names, then keep station there
+    LOITER = "loiter"   # keep station within LOIT_RADIUS of a point, bow into the current
     FAULT = "fault"     # rudder centred then disabled, propeller disabled; leave via MANUAL only
 
     @property
@@ -45,7 +48,7 @@ class Mode(enum.Enum):
         return self is not Mode.FAULT
 
 
-_AUTOPILOT_MODES = frozenset({Mode.AUTO, Mode.RETURN, Mode.GUIDED})
+_AUTOPILOT_MODES = frozenset({Mode.AUTO, Mode.RETURN, Mode.GUIDED, Mode.LOITER})
 
 
 class Refusal(enum.Enum):
@@ -329,6 +332,7 @@ class VehicleSnapshot:
     not_ready: str = ""                      # why the boat cannot navigate now, arming aside; "" ready
     mission_state: MissionState = MissionState.NO_MISSION
     mission_seq: int = -1                    # item the mission is at (the last one when complete); -1 none
+    current: CurrentEstimate = UNKNOWN_CURRENT   # the water's drift of the boat, estimated
 
 
 class VehicleCore(Protocol):

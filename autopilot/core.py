@@ -25,6 +25,7 @@ from autopilot.mission.store import DEFAULT_CAPACITY, Mission
 from autopilot.modes.auto import AutoMode
 from autopilot.modes.behaviours import NEUTRAL, Demand, FaultMode, HoldMode, ManualMode, ModeBehaviour
 from autopilot.modes.guided import GuidedMode
+from autopilot.modes.loiter import LoiterMode
 from autopilot.modes.return_home import ReturnMode
 from autopilot.params import ParameterStore
 from autopilot.sensing.sensor_state import SensorState
@@ -55,9 +56,9 @@ class AutopilotCore:
         self.mission = Mission(mission_capacity, min_spacing=lambda: self.params.get("WP_SWITCH_DIST"),
                                guard=self._mission_change_guard, max_speed=lambda: self.params.get("SPD_MAX"))
         self.progress = MissionProgress()
-        self.auto, self.guided = AutoMode(self.progress), GuidedMode()
+        self.auto, self.guided, self.loiter = AutoMode(self.progress), GuidedMode(), LoiterMode()
         self.modes: dict[Mode, ModeBehaviour] = {m.mode: m for m in (
-            ManualMode(), HoldMode(), self.auto, ReturnMode(self.progress), self.guided, FaultMode())}
+            ManualMode(), HoldMode(), self.auto, ReturnMode(self.progress), self.guided, self.loiter, FaultMode())}
         self.mode: ModeBehaviour = self.modes[Mode.MANUAL]
         self.t = 0.0
         self._started = False

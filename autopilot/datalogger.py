@@ -137,6 +137,8 @@ def controller_data_from_snapshot(mav, snapshot: VehicleSnapshot,
         prop_speed=_finite(snapshot.prop_rpm),
         mode=int(SeaSlugMode[snapshot.mode.name]),
         fault_flags=fault_flags(snapshot),
+        current_north=_finite(snapshot.current.north), current_east=_finite(snapshot.current.east),
+        current_sigma=_finite(snapshot.current.sigma),
     )
 
 

@@ -48,6 +48,24 @@ PARAMETERS: tuple[ParamSpec, ...] = (
     ParamSpec("INIT_POINT_DIST", 0.0, 0.0, 1000.0, "m",
               "Initial point this far before the first waypoint, on the first leg's line, is "
               "reached first; 0 = none (thesis §4.4.1)."),
+    # --- the water's drift (thesis eq. 3.7: the current vector) ---
+    ParamSpec("CUR_GPS_LAG", 1.5, 0.0, 5.0, "s",
+              "Age of the GPS velocity (the GPS200's output latency): the current estimate pairs it with "
+              "the heading and water speed of that moment."),
+    ParamSpec("CUR_MAX_YAWRATE", 3.0, 0.1, 30.0, "deg/s",
+              "The current is sampled only while the yaw rate stayed below this over CUR_GPS_LAG."),
+    ParamSpec("CUR_NOISE", 0.4, 0.01, 5.0, "m/s",
+              "1-sigma of one current sample (GPS velocity less water speed along the heading): swell "
+              "orbital motion and sensor noise."),
+    ParamSpec("CUR_TAU", 120.0, 5.0, 3600.0, "s",
+              "Time constant of the current filter: the drift is averaged over about this long."),
+    ParamSpec("CUR_CORNERS", 1, 0, 1, "",
+              "1 = planned corners (CORNER_PLAN) allow for the valid current estimate: the plan turns the "
+              "heading from the old leg's crab angle to the new leg's, at water speed; 0 = as in still "
+              "water.", integer=True),
+    ParamSpec("CUR_VALID_SIGMA", 0.1, 0.01, 1.0, "m/s",
+              "The current estimate is valid, and guidance corrects for it, while its 1-sigma "
+              "uncertainty is below this."),
     # --- missions (thesis §2.6) ---
     ParamSpec("WP_SWITCH_DIST", 10.0, 1.0, 200.0, "m",
               "A waypoint is reached when the distance to it is below this (firmware "
@@ -73,9 +91,15 @@ PARAMETERS: tuple[ParamSpec, ...] = (
     ParamSpec("GOTO_MAX_DIST", 1000.0, 10.0, 20000.0, "m",
               "Guided mode refuses a go-to point farther than this from the boat: the operator "
               "must be able to watch it get there (thesis §2.7)."),
-    ParamSpec("MIS_END_ACTION", 0, 0, 1, "",
-              "After the last waypoint: 0 = Hold, 1 = loop back to the first waypoint.",
+    ParamSpec("MIS_END_ACTION", 0, 0, 2, "",
+              "After the last waypoint: 0 = Hold, 1 = loop back to the first waypoint, 2 = Loiter at the "
+              "last waypoint (keep station there, as ArduPilot boats stay active at their last waypoint).",
               integer=True),
+    ParamSpec("LOIT_RADIUS", 3.0, 0.5, 100.0, "m",
+              "Loiter lets the boat drift this far from its point before it goes back (ArduRover "
+              "LOIT_RADIUS); in a current it stems the drift with the bow into it."),
+    ParamSpec("LOIT_SPEED", 1.0, 0.1, 2.0, "m/s",
+              "Fastest ground speed Loiter asks for going back to its point."),
     # --- throttle and speed control (thesis §4.1, future work 1) ---
     ParamSpec("MIS_THROTTLE", 1.0, 0.0, 1.0, "",
               "Fixed open-loop throttle in Auto and Return when no speed setpoint is set "
@@ -92,12 +116,13 @@ PARAMETERS: tuple[ParamSpec, ...] = (
               "Ground-station silence, counted from the last ground-station HEARTBEAT, after which the "
               "link counts as lost and GCS_LOSS_ACTION is taken (firmware GCS_DISCONNECTION_TIME). A boat "
               "that never heard a ground station has no link to lose."),
-    ParamSpec("GCS_LOSS_ACTION", 0, 0, 3, "",
+    ParamSpec("GCS_LOSS_ACTION", 0, 0, 4, "",
               "What the boat does when the ground station falls silent for GCS_TIMEOUT: 0 = carry on "
               "(warn; a mission keeps running, as with ArduPilot Rover's default FS_GCS_ENABLE 0), 1 = Fault "
               "and stop while navigating (the 2015 firmware, thesis §2.7), 2 = Hold (Rover FS_ACTION 2), "
-              "3 = Return home, or Hold without a home (Rover FS_ACTION 1). 2 and 3 act in Manual, Auto and Guided; "
-              "a boat already holding or returning carries on.", integer=True, locked_in_auto=False),
+              "3 = Return home, or Hold without a home (Rover FS_ACTION 1), 4 = Loiter where it is (keep station; "
+              "Hold without a position fix). 2-4 act in Manual, Auto and Guided; a boat already holding, "
+              "loitering or returning carries on.", integer=True, locked_in_auto=False),
     ParamSpec("GPS_BAD_TIMEOUT", 10.0, 0.5, 600.0, "s",
               "GPS without a good fix this long since the last one puts a navigating boat in Fault "
               "(firmware GPS_DISCONNECTION_TIME); before the first fix the boat is waiting for GPS."),

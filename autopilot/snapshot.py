@@ -67,7 +67,7 @@ def vehicle_snapshot(core: AutopilotCore) -> VehicleSnapshot:
         solar_voltage_v=s.solar_v, solar_current_a=s.solar_a, air_temp_c=s.air_temp_c,
         air_pressure_pa=s.air_pressure_pa, air_humidity_pct=s.air_humidity_ratio * 100.0,
         drive_throttle=_drive_throttle(core), not_ready=core.readiness(t, require_armed=False),
-        mission_state=mission_state,
+        mission_state=mission_state, current=est.current,
         mission_seq=core.progress.seq if mission_state in UNDER_WAY else auto.next_start_seq or 0,
     )
 

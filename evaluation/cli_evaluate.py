@@ -31,6 +31,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="set an autopilot parameter before the run (repeatable; default: none)")
     parser.add_argument("--horizon", type=positive_seconds, default=None, metavar="S",
                         help="stop after this much mission time (default: when the mission completes)")
+    parser.add_argument("--hold", type=positive_seconds, default=None, metavar="S",
+                        help="after the mission keep station S seconds at its last waypoint (Loiter, MIS_END_ACTION 2) "
+                             "and report the distance from it (default: no hold)")
     parser.add_argument("--json", type=Path, default=None, metavar="OUT",
                         help="write the figures as JSON to this file, in a folder that exists (default: print them only)")
     parser.add_argument("--plots", type=Path, default=None, metavar="DIR",
@@ -45,7 +48,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
 def spec_from_args(args: argparse.Namespace) -> EvaluationSpec:
     return EvaluationSpec(mission=args.mission, sea_state=args.sea_state, current_ne=tuple(args.current),
                           seed=args.seed, params=dict(args.param), horizon_s=args.horizon,
-                          log_dir=str(args.log) if args.log else None, ocean=args.ocean)
+                          log_dir=str(args.log) if args.log else None, ocean=args.ocean, hold_s=args.hold)
 
 
 def format_summary(summary: dict) -> str:
@@ -61,6 +64,13 @@ def format_summary(summary: dict) -> str:
         f"within 2.0 m {100 * summary['crosstrack.within_2m']:.1f} %",
         f"time {m('duration_s')} s, distance {m('distance_m')} m, energy {m('energy_wh')} Wh, "
         f"speed-up {summary['speedup']:.0f}x real time",
+        *([f"current estimate (second half): {summary['current.north']:.3f} N {summary['current.east']:.3f} E m/s, "
+           f"the plant's drift {summary['current.true_north']:.3f} N {summary['current.true_east']:.3f} E m/s, "
+           f"largest error after the first leg {m('current.max_error_after_first_leg')} m/s"]
+          if "current.north" in summary else []),
+        *([f"station keeping {summary['hold.duration_s']:.0f} s: p95 {m('hold.p95_m')} m, mean {m('hold.mean_m')} m, "
+           f"max {m('hold.max_m')} m from the last waypoint, energy {m('hold.energy_wh')} Wh"
+           f"{'' if summary['hold.loitered'] else ' (left Loiter)'}"] if "hold.p95_m" in summary else []),
     ])
 
 

@@ -23,7 +23,8 @@ from evaluation.core_driver import CoreDriver
 from autopilot.datalogger import Datalogger
 from evaluation.crosstrack import distance_along, mission_legs
 from evaluation.lockstep import Lockstep
-from evaluation.track import ENDED_COMPLETE, ENDED_HORIZON, NO_LEG, RunConditions, TrackRecord, make_record
+from evaluation.track import (ENDED_COMPLETE, ENDED_HORIZON, NO_LEG, HoldRecord, RunConditions, TrackRecord,
+                              make_record)
 from sim.config import DEFAULT_START_LAT, DEFAULT_START_LON
 from survey import geodesy
 from survey.formats import load_mission
@@ -34,6 +35,7 @@ PERIOD_S = 0.01                 # the 100 Hz control loop
 GCS_HEARTBEAT_TICKS = 100       # the ground station's 1 Hz heartbeat keeps the core out of "gcs silent"
 FIX_TIMEOUT_S = 120.0           # not started by then (no fix, start refused): the run fails, not waits forever
 SLOWEST_EXPECTED_MPS = 0.5      # default horizon: the whole path (approach included) at this speed
+MISSION_END_LOITER = {"MIS_END_ACTION": 2}   # what `hold_s` sets unless the spec's parameters say otherwise
 LOCKSTEP_EPOCH_S = 1_427_475_600.0  # 2015-03-27 17:00 UTC, the first trapezoid day: stamps lockstep logs
 
 
@@ -51,6 +53,7 @@ class EvaluationSpec:
     horizon_s: float | None = None      # mission time limit; None = until complete (bounded)
     log_dir: str | None = None          # write the run's tlog there
     ocean: str = "flat"                 # sim.ocean spec: what the DST800 and WSO100 sample
+    hold_s: float | None = None         # keep station this long at the last waypoint (Loiter) after the mission
 
 
 @dataclass(frozen=True)
@@ -153,8 +156,9 @@ def evaluate(spec: EvaluationSpec, progress: Callable[[float, float], None] | No
         if spec.log_dir else None
     driver = CoreDriver(core, logger)
     wall_start = time.perf_counter()
+    params = {**MISSION_END_LOITER, **spec.params} if spec.hold_s else spec.params
     try:
-        for param, value in spec.params.items():
+        for param, value in params.items():
             result = driver.set_param(0.0, param, value)
             if not result.accepted:
                 raise EvaluationError(f"parameter {param}={value} refused: {result.reason}")
@@ -164,13 +168,15 @@ def evaluate(spec: EvaluationSpec, progress: Callable[[float, float], None] | No
         if logger is not None:
             logger.record_params(0.0, {s.name: core.params.get(s.name) for s in core.params.specs()})
         conditions = RunConditions(spec.sea_state, tuple(spec.current_ne), spec.seed)
-        return _fly(plant, core, driver, logger, name, conditions, waypoints_ne, horizon, progress, wall_start)
+        return _fly(plant, core, driver, logger, name, conditions, waypoints_ne, horizon, progress, wall_start,
+                    spec.hold_s)
     finally:
         if logger is not None:
             logger.close()
 
 
-def _fly(plant, core, driver, logger, name, conditions, waypoints_ne, horizon, progress, wall_start) -> TrackRecord:
+def _fly(plant, core, driver, logger, name, conditions, waypoints_ne, horizon, progress, wall_start,
+         hold_s=None) -> TrackRecord:
     # The heartbeat is journalled by the driver (replay repeats it), so the harness sends none itself.
     lock = Lockstep(plant, core, PERIOD_S, gcs_heartbeat_period=None)
 
@@ -201,6 +207,8 @@ def _fly(plant, core, driver, logger, name, conditions, waypoints_ne, horizon, p
     # The plant's local plane is centred on the start like `_local`, so its truth needs no conversion.
     vessel = plant.vessel
     north, east, leg = [], [], []
+    current_estimate, current_truth = [], []   # (north, east) m/s per tick: the core's and the plant's
+    disturbance = plant.env.disturbance
     switches: list[tuple[float, float, float]] = []
     steering_to, in_auto, ended = NO_LEG, False, ""
     seen_events = len(lock.events)
@@ -228,16 +236,33 @@ def _fly(plant, core, driver, logger, name, conditions, waypoints_ne, horizon, p
         north.append(vessel.north_m)
         east.append(vessel.east_m)
         leg.append(steering_to if in_auto else NO_LEG)
+        current_estimate.append((core.est.current.north, core.est.current.east))
+        current_truth.append((disturbance.steady_drift_north_mps, disturbance.steady_drift_east_mps))
         if not ended and mission_time >= horizon:
             ended = ENDED_HORIZON
         if progress is not None and (ended or mission_time >= next_progress):
             done = path_m if ended == ENDED_COMPLETE else distance_along(legs, steering_to, vessel.north_m, vessel.east_m)
             progress(done, path_m)
             next_progress += 60.0
+    hold = _keep_station(step, plant, core, waypoints_ne[-1], hold_s) if hold_s and ended == ENDED_COMPLETE else None
     return make_record(name, np.arange(len(north)) * PERIOD_S, north, east, leg, (0.0, 0.0), waypoints_ne,
                        switches, energy_wh=_energy_wh(plant.truth) - energy_start, ended=ended,
                        wall_s=time.perf_counter() - wall_start, simulated_s=lock.tick * PERIOD_S,
-                       conditions=conditions)
+                       conditions=conditions, current_estimate=current_estimate, current_truth=current_truth,
+                       hold=hold)
+
+
+def _keep_station(step, plant, core, point_ne: tuple[float, float], hold_s: float) -> HoldRecord:
+    """Step `hold_s` more seconds after the mission, the boat in Loiter at its last waypoint; the true
+    distance from that point per tick, and the energy it cost."""
+    vessel = plant.vessel
+    energy_start = _energy_wh(plant.truth)
+    distances, kept = [], True
+    for _ in range(round(hold_s / PERIOD_S)):
+        step()
+        distances.append(math.hypot(vessel.north_m - point_ne[0], vessel.east_m - point_ne[1]))
+        kept = kept and core.snapshot().mode is Mode.LOITER
+    return HoldRecord(np.asarray(distances), _energy_wh(plant.truth) - energy_start, kept)
 
 
 def _arm_and_start(driver: CoreDriver, t: float) -> str:

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Sequence
 
 import numpy as np
@@ -12,6 +12,7 @@ from evaluation.crosstrack import acquisition_index, crosstrack_stats, mission_l
 NO_LEG = -1
 ENDED_COMPLETE = "mission complete"
 ENDED_HORIZON = "horizon reached"
+TICK_S = 0.01   # one sample per control tick
 
 
 @dataclass(frozen=True)
@@ -32,6 +33,21 @@ class RunConditions:
 
 
 @dataclass(frozen=True)
+class HoldRecord:
+    """Station keeping after the mission: the boat's true distance from its point per tick."""
+
+    distance_m: np.ndarray
+    energy_wh: float
+    loitered: bool       # in Loiter all along (not pushed into another mode)
+
+    def summary(self) -> dict[str, float | bool]:
+        d = self.distance_m
+        return {"hold.duration_s": len(d) * TICK_S, "hold.p95_m": float(np.percentile(d, 95)),
+                "hold.mean_m": float(np.mean(d)), "hold.max_m": float(np.max(d)), "hold.energy_wh": self.energy_wh,
+                "hold.loitered": self.loitered}
+
+
+@dataclass(frozen=True)
 class TrackRecord:
     mission: str
     t: np.ndarray                 # s since the mission started
@@ -47,6 +63,9 @@ class TrackRecord:
     wall_s: float                 # wall-clock time the run took
     simulated_s: float            # simulated time of the whole run, the wait for a fix included
     conditions: RunConditions = RunConditions()
+    current_estimate: np.ndarray = field(default_factory=lambda: np.empty((0, 2)))  # core's (north, east) m/s per tick
+    current_truth: np.ndarray = field(default_factory=lambda: np.empty((0, 2)))     # plant's current + leeway
+    hold: HoldRecord | None = None  # station keeping after the mission (`seaslug evaluate --hold`)
 
     @property
     def path_crosstrack(self) -> np.ndarray:
@@ -85,17 +104,40 @@ class TrackRecord:
             "completed": self.ended == ENDED_COMPLETE,
             "ended": self.ended,
             "speedup": self.simulated_s / self.wall_s if self.wall_s > 0 else math.nan,
+            **self.current_summary(),
+            **(self.hold.summary() if self.hold is not None else {}),
+        }
+
+    def current_summary(self) -> dict[str, float]:
+        """The core's current estimate against the plant's drift (current plus leeway), m/s: the means over
+        the mission's second half, and the largest error once the first leg is done."""
+        if not len(self.current_estimate):
+            return {}
+        half = len(self.t) // 2
+        estimate, truth = self.current_estimate, self.current_truth
+        first_leg_done = np.searchsorted(self.t, self.switches[1][0]) if len(self.switches) > 1 else len(self.t)
+        errors = np.hypot(*(estimate[first_leg_done:] - truth[first_leg_done:]).T)
+        return {
+            "current.north": float(np.mean(estimate[half:, 0])),
+            "current.east": float(np.mean(estimate[half:, 1])),
+            "current.true_north": float(np.mean(truth[half:, 0])),
+            "current.true_east": float(np.mean(truth[half:, 1])),
+            "current.max_error_after_first_leg": float(np.max(errors)) if errors.size else math.nan,
         }
 
 
 def make_record(mission: str, t: Sequence[float], north: Sequence[float], east: Sequence[float],
                 leg: Sequence[int], start_ne: tuple[float, float], waypoints_ne: list[tuple[float, float]],
                 switches: list[tuple[float, float, float]], energy_wh: float, ended: str,
-                wall_s: float, simulated_s: float, conditions: RunConditions = RunConditions()) -> TrackRecord:
+                wall_s: float, simulated_s: float, conditions: RunConditions = RunConditions(),
+                current_estimate: Sequence[tuple[float, float]] = (),
+                current_truth: Sequence[tuple[float, float]] = (), hold: HoldRecord | None = None) -> TrackRecord:
     """A record from per-tick samples; `leg` is the waypoint index steered to (out of range = NO_LEG)."""
     legs = np.asarray(leg, dtype=int)
     legs = np.where((legs >= 0) & (legs < len(waypoints_ne)), legs, NO_LEG)
     north_a, east_a = np.asarray(north, dtype=float), np.asarray(east, dtype=float)
     errors = track_crosstrack(mission_legs(start_ne, waypoints_ne), legs, north_a, east_a)
     return TrackRecord(mission, np.asarray(t, dtype=float), north_a, east_a, legs, errors, start_ne,
-                       list(waypoints_ne), list(switches), energy_wh, ended, wall_s, simulated_s, conditions)
+                       list(waypoints_ne), list(switches), energy_wh, ended, wall_s, simulated_s, conditions,
+                       np.asarray(current_estimate, dtype=float).reshape(-1, 2),
+                       np.asarray(current_truth, dtype=float).reshape(-1, 2), hold)

@@ -20,6 +20,7 @@ MODE_FLAG_SAFETY_ARMED = 128
 
 # MAV_STANDARD_MODE
 STANDARD_MODE_NON_STANDARD = 0
+STANDARD_MODE_POSITION_HOLD = 1
 STANDARD_MODE_SAFE_RECOVERY = 5
 STANDARD_MODE_MISSION = 6
 
@@ -36,6 +37,7 @@ class SeaSlugMode(enum.IntEnum):
     RETURN = 3
     FAULT = 4
     GUIDED = 5
+    LOITER = 6
 
 
 @dataclass(frozen=True)
@@ -54,7 +56,7 @@ class ModeInfo:
         return 0 if self.user_selectable else MODE_PROPERTY_NOT_USER_SELECTABLE
 
 
-ROVER_MANUAL, ROVER_HOLD, ROVER_AUTO, ROVER_RTL, ROVER_GUIDED = 0, 4, 10, 11, 15
+ROVER_MANUAL, ROVER_HOLD, ROVER_LOITER, ROVER_AUTO, ROVER_RTL, ROVER_GUIDED = 0, 4, 5, 10, 11, 15
 
 MODE_TABLE: tuple[ModeInfo, ...] = (
     ModeInfo(SeaSlugMode.MANUAL, "Manual", ROVER_MANUAL, STANDARD_MODE_NON_STANDARD, True, False, True),
@@ -64,6 +66,8 @@ MODE_TABLE: tuple[ModeInfo, ...] = (
     ModeInfo(SeaSlugMode.RETURN, "RTL", ROVER_RTL, STANDARD_MODE_SAFE_RECOVERY, True, True, False),
     # MAV_STANDARD_MODE has no "go to a point" mode.
     ModeInfo(SeaSlugMode.GUIDED, "Guided", ROVER_GUIDED, STANDARD_MODE_NON_STANDARD, True, True, False),
+    # Loiter keeps the boat within LOIT_RADIUS of its point: a position hold, as ArduRover's.
+    ModeInfo(SeaSlugMode.LOITER, "Loiter", ROVER_LOITER, STANDARD_MODE_POSITION_HOLD, True, True, False),
     ModeInfo(SeaSlugMode.FAULT, "Fault", ROVER_HOLD, STANDARD_MODE_NON_STANDARD, False, False, False),
 )
 

@@ -23,6 +23,7 @@
       <entry value="3" name="SEASLUG_MODE_RETURN"><description>Return to the launch point (return-to-base protocol).</description></entry>
       <entry value="4" name="SEASLUG_MODE_FAULT"><description>A fault stopped autonomous control; actuators neutral.</description></entry>
       <entry value="5" name="SEASLUG_MODE_GUIDED"><description>Go to a point named by the ground station, then keep station there.</description></entry>
+      <entry value="6" name="SEASLUG_MODE_LOITER"><description>Keep station within a radius of a point, bow into the estimated current.</description></entry>
     </enum>
     <enum name="SEASLUG_GPS_NEW_DATA" bitmask="true">
       <description>Which GPS quantities were new on this control tick (thesis newData bitfield).</description>
@@ -190,6 +191,14 @@
       <field type="float" name="L2_north">North-coordinate of the L2 vector in mm.</field>
       <field type="float" name="L2_east">East-coordinate of the L2 vector in mm.</field>
     </message>
+    <message id="42176" name="WATER_CURRENT">
+      <description>The water's drift of the boat (current plus wind leeway) as the autopilot estimates it from the GPS velocity over ground less the DST800 water speed along the Tokimec heading.</description>
+      <field type="uint32_t" name="time_boot_ms" units="ms">Timestamp (milliseconds since system boot).</field>
+      <field type="float" name="north" units="m/s">North component of the drift (the direction the water sets the boat to).</field>
+      <field type="float" name="east" units="m/s">East component of the drift.</field>
+      <field type="float" name="sigma" units="m/s">1-sigma uncertainty of each component.</field>
+      <field type="uint8_t" name="valid">1 while the uncertainty is small enough for guidance to correct for the drift, else 0.</field>
+    </message>
     <!-- 4218x: datalogger records -->
     <message id="42180" name="CONTROLLER_DATA">
       <description>Version 2 of the thesis' 100 Hz controller record, in SI floats: exactly the values fed to and produced by the control core on one tick, enough to replay it open loop.</description>
@@ -238,6 +247,10 @@
       <field type="float" name="prop_speed" units="rpm">Propeller speed, positive forward (NaN if unmeasured).</field>
       <field type="uint8_t" name="mode" enum="SEASLUG_MODE">Autopilot mode on this tick.</field>
       <field type="uint32_t" name="fault_flags" display="bitmask">Active fault bits (thesis nodeErrors bitfield, firmware facts 3.2, plus SeaSlug health-check bits above bit 15).</field>
+      <extensions/>
+      <field type="float" name="current_north" units="m/s">North component of the estimated water drift (WATER_CURRENT.north).</field>
+      <field type="float" name="current_east" units="m/s">East component of the estimated water drift.</field>
+      <field type="float" name="current_sigma" units="m/s">1-sigma uncertainty of each drift component.</field>
     </message>
     <message id="42181" name="TOKIMEC_WITH_TIME">
       <description>Attitude measurements from the Tokimec WSAS-2GM IMU (timestamped, raw integers as received).</description>

@@ -92,6 +92,8 @@ class Disturbance:
     wind_speed_mps: float = 0.0
     wind_to_north_mps: float = 0.0   # true wind velocity (the direction it blows to)
     wind_to_east_mps: float = 0.0
+    steady_drift_north_mps: float = 0.0   # current plus leeway: the drift once the swell averages out
+    steady_drift_east_mps: float = 0.0
 
 
 class Swell:
@@ -175,6 +177,7 @@ class Environment:
         d.current_east_mps = self.current_east_mps + self._wander_e.value
         drift_n = d.current_north_mps + s.leeway_fraction * d.wind_to_north_mps
         drift_e = d.current_east_mps + s.leeway_fraction * d.wind_to_east_mps
+        d.steady_drift_north_mps, d.steady_drift_east_mps = drift_n, drift_e
         if self.swell.active:
             swell = self.swell
             orbital, slope, slope_rate = swell.sample(t, north_m, east_m)

@@ -12,6 +12,7 @@ from dataclasses import dataclass, replace
 from typing import Protocol
 
 from autopilot.api import EventKind
+from autopilot.estimation.current import UNKNOWN_CURRENT, CurrentEstimate, CurrentEstimator, CurrentFilterSettings
 from autopilot.estimation.extrapolation import PositionExtrapolator
 from autopilot.estimation.gps_filter import FixVerdict, GpsFixFilter
 from autopilot.estimation.imu_filter import LowPass, euler_rates, low_pass_alpha
@@ -38,6 +39,7 @@ class EstimatorSettings:
     gps_bad_timeout: float   # GPS_BAD_TIMEOUT, s without an accepted fix before the fix is lost
     startup_fixes: int       # GPS_STARTUP_FIX
     slew_limit_mps: float    # GPS_SLEW_LIMIT
+    current: CurrentFilterSettings = CurrentFilterSettings()   # CUR_*
 
 
 @dataclass(frozen=True, slots=True)
@@ -56,6 +58,7 @@ class Estimate:
     position_fix: bool
     last_fix_t: float | None         # time of the last accepted fix; None: waiting for GPS
     home: tuple[float, float] | None  # lat, lon degrees
+    current: CurrentEstimate = UNKNOWN_CURRENT   # the water's drift (current.py)
 
 
 NO_ESTIMATE = Estimate(0.0, math.nan, math.nan, 0.0, 0.0, 0.0, math.nan, 0.0, math.nan, False, None, None)
@@ -69,6 +72,7 @@ class Estimator:
         self.gps_filter = GpsFixFilter()
         self.extrapolator = PositionExtrapolator()
         self.yaw_rate_filter = LowPass()
+        self.current_estimator = CurrentEstimator()
         self.frame: LocalFrame | None = None
         self.estimate = NO_ESTIMATE
         self._settings: EstimatorSettings | None = None
@@ -80,6 +84,7 @@ class Estimator:
         self._settings = settings
         self.gps_filter.startup_fixes = settings.startup_fixes
         self.gps_filter.slew_limit_mps = settings.slew_limit_mps
+        self.current_estimator.settings = settings.current
 
     def step(self, t: float, dt: float, s: SensorState, news: SensorNews) -> Estimate:
         g, previous = self._settings, self.estimate
@@ -95,6 +100,8 @@ class Estimator:
             last_fix_t = self._offer_fix(t, s.lat_deg, s.lon_deg, s.gnss_mode == GNSS_MODE_3D, s.gps_fix_repeat,
                                          last_fix_t)
         vn, ve = s.gps_velocity_ne
+        current = self.current_estimator.step(t, s.yaw, s.water_speed_mps, yaw_rate,
+                                              (vn, ve) if s.gps_vel_t == t else None)
         heading = 0.0 if math.isnan(s.yaw) else s.yaw
         if g.lever_arm:
             dvn, dve = induced_velocity_ne(heading, yaw_rate, g.antenna_x, g.antenna_y)
@@ -111,7 +118,7 @@ class Estimator:
                 home = self.frame.to_global(north, east)
                 self._report(t, EventKind.INFO, f"Home set to {home[0]:.7f}, {home[1]:.7f}", MAV_SEVERITY_INFO)
         self.estimate = Estimate(t, north, east, vn, ve, ground_speed, course, yaw_rate, s.yaw, position_fix,
-                                 last_fix_t, home)
+                                 last_fix_t, home, current)
         return self.estimate
 
     def _centre(self, heading: float) -> tuple[float, float]:

@@ -118,10 +118,14 @@ class CornerManoeuvre:
     included when it is planned after it, moves with the hold's end.
     """
 
-    def __init__(self, plan: CornerPlan, start_t: float, old_leg: Leg, new_leg: Leg) -> None:
+    def __init__(self, plan: CornerPlan, start_t: float, old_leg: Leg, new_leg: Leg,
+                 heading_in: float | None = None) -> None:
+        """`heading_in`: the heading the plan turns from (crabbed in a current, drift.py); by default
+        the old leg's course."""
         self.plan, self.start_t = plan, start_t
         self.old_leg, self.new_leg = old_leg, new_leg
-        self.course_in = math.atan2(old_leg[3] - old_leg[1], old_leg[2] - old_leg[0])
+        self.heading_in = math.atan2(old_leg[3] - old_leg[1], old_leg[2] - old_leg[0]) if heading_in is None \
+            else heading_in
         self.switched = False
         self.shift: float | None = None   # how much later than planned the hard-over hold ended
 
@@ -132,7 +136,7 @@ class CornerManoeuvre:
         hold_angle = plan.orders[plan.closing][1]
         planned_end = plan.orders[plan.closing + 1][0]
         if self.shift is None and elapsed >= plan.hold_from_s:
-            turned = -math.copysign(1.0, plan.turn_rad) * math.remainder(heading - self.course_in, math.tau)
+            turned = -math.copysign(1.0, plan.turn_rad) * math.remainder(heading - self.heading_in, math.tau)
             no_heading = math.isnan(turned) and elapsed >= planned_end   # no IMU: the clock alone
             if turned >= abs(plan.turn_rad) - plan.after_closing_rad or no_heading or \
                     elapsed >= planned_end + MAX_HOLD_EXTENSION_S:

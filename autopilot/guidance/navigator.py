@@ -98,6 +98,12 @@ class Navigator:
         self.state = replace(self.state, aim_ne=(math.nan, math.nan), crosstrack=0.0, lateral_accel=0.0,
                              steering=False)
 
+    def keeping_station(self, est: Estimate, point: tuple[float, float]) -> None:
+        """Keeping station (Loiter): no leg, only the distance and bearing to the point."""
+        self.state = GuidanceState(None, (math.nan, math.nan), math.nan, 0.0,
+                                   math.hypot(point[0] - est.north, point[1] - est.east),
+                                   math.atan2(point[1] - est.east, point[0] - est.north))
+
     def stop(self) -> None:
         """Out of the autopilot modes: nothing navigated."""
         self.state = IDLE

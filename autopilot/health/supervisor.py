@@ -19,7 +19,7 @@ if TYPE_CHECKING:
 
 HEALTH_PERIOD_S = 0.05
 # GCS_LOSS_ACTION values (params.py)
-LINK_LOSS_CARRY_ON, LINK_LOSS_FAULT, LINK_LOSS_HOLD, LINK_LOSS_RETURN = 0, 1, 2, 3
+LINK_LOSS_CARRY_ON, LINK_LOSS_FAULT, LINK_LOSS_HOLD, LINK_LOSS_RETURN, LINK_LOSS_LOITER = 0, 1, 2, 3, 4
 WAITING_FOR_GPS = "waiting for GPS"
 
 
@@ -72,20 +72,22 @@ class HealthSupervisor:
             v.switch_mode(t, Mode.FAULT, f"Fault: {', '.join(self.fault_reasons)}", MAV_SEVERITY_EMERGENCY)
 
     def _link_lost(self, v: AutopilotCore, t: float) -> None:
-        """GCS_LOSS_ACTION other than Fault: carry on, hold or return (ArduPilot Rover's GCS failsafe,
+        """GCS_LOSS_ACTION other than Fault: carry on, hold, return or loiter (ArduPilot Rover's GCS failsafe,
         which also leaves a boat alone that is already holding or returning)."""
         action = v.settings.gcs_loss_action
         lost = f"Ground station silent {v.settings.limits.gcs_timeout:g} s"
-        if action == LINK_LOSS_CARRY_ON or v.mode.mode in (Mode.HOLD, Mode.RETURN, Mode.FAULT):
+        if action == LINK_LOSS_CARRY_ON or v.mode.mode in (Mode.HOLD, Mode.LOITER, Mode.RETURN, Mode.FAULT):
             v.event(t, EventKind.FAULT_TRIGGERED, f"{lost}: carrying on in {v.mode.mode.value}",
                     MAV_SEVERITY_WARNING, trigger=GCS_SILENT)
             return
         v.event(t, EventKind.FAULT_TRIGGERED, lost, MAV_SEVERITY_WARNING, trigger=GCS_SILENT)
-        if action == LINK_LOSS_RETURN:
-            going = v.switch_mode(t, Mode.RETURN, "Ground station lost: returning home", MAV_SEVERITY_WARNING)
+        if action in (LINK_LOSS_RETURN, LINK_LOSS_LOITER):
+            mode, doing, text = (Mode.RETURN, "return", "returning home") if action == LINK_LOSS_RETURN \
+                else (Mode.LOITER, "keep station", "keeping station")
+            going = v.switch_mode(t, mode, f"Ground station lost: {text}", MAV_SEVERITY_WARNING)
             if going.accepted:
                 return
-            v.switch_mode(t, Mode.HOLD, f"Ground station lost: cannot return ({going.reason}); holding",
+            v.switch_mode(t, Mode.HOLD, f"Ground station lost: cannot {doing} ({going.reason}); holding",
                           MAV_SEVERITY_WARNING)
             return
         v.switch_mode(t, Mode.HOLD, "Ground station lost: holding", MAV_SEVERITY_WARNING)

@@ -17,7 +17,8 @@ HEARTBEAT and the 30 s STATUSTEXT):
 The SeaSlug dialect messages (built in `seaslug_streams.py`) keep the firmware's ground-station rates in "radio"
 and "full": RUDDER_RAW, WSO100, DST800, TOKIMEC, NODE_STATUS, WAYPOINT_STATUS, BASIC_STATE2 1 Hz,
 MAIN_POWER 2 Hz. One that has no data yet (RUDDER_RAW before 0x080, TOKIMEC before IMU attitude) is
-left out rather than sent as zeros.
+left out rather than sent as zeros. The current estimate goes out as WATER_CURRENT at 1 Hz and as
+NAMED_VALUE_FLOAT CUR_N/CUR_E (`water_current.py`) for QGC's plots.
 SET_MESSAGE_INTERVAL and REQUEST_DATA_STREAM change the rates at run time; REQUEST_MESSAGE sends one.
 """
 from __future__ import annotations
@@ -33,6 +34,7 @@ from .context import Outgoing, ServiceContext, seaslug_mode
 from .identity import IdentityService
 from .fields import INT16_UNKNOWN, UINT16_UNKNOWN, finite as _finite, int16 as _int16, milli as _milli
 from .seaslug_streams import SeaSlugStreams
+from .water_current import WaterCurrentStreams
 
 UINT64_MAX = (1 << 64) - 1
 # health key -> SYS_STATUS sensor bits it stands for
@@ -76,6 +78,7 @@ STREAM_SETS: dict[str, dict[str, float]] = {
         "SYSTEM_TIME": 1, "EXTENDED_SYS_STATE": 1, "CURRENT_MODE": 0.5,
         "MAIN_POWER": 2, "WSO100": 1, "DST800": 1, "BASIC_STATE2": 1,
         "RUDDER_RAW": 1, "TOKIMEC": 1, "NODE_STATUS": 1, "WAYPOINT_STATUS": 1,
+        "WATER_CURRENT": 1, "NAMED_VALUE_FLOAT": 0.5,
     },
     "satellite": {
         "GLOBAL_POSITION_INT": 0.2, "SYS_STATUS": 0.1, "NAV_CONTROLLER_OUTPUT": 0.1,
@@ -87,6 +90,7 @@ STREAM_SETS: dict[str, dict[str, float]] = {
         "SYSTEM_TIME": 1, "EXTENDED_SYS_STATE": 1, "CURRENT_MODE": 0.5,
         "MAIN_POWER": 2, "WSO100": 1, "DST800": 1, "BASIC_STATE2": 1,
         "RUDDER_RAW": 1, "TOKIMEC": 1, "NODE_STATUS": 1, "WAYPOINT_STATUS": 1,
+        "WATER_CURRENT": 1, "NAMED_VALUE_FLOAT": 1,
     },
 }
 
@@ -99,7 +103,8 @@ DATA_STREAMS: dict[str, tuple[str, ...]] = {
     "MAV_DATA_STREAM_EXTRA3": ("BATTERY_STATUS", "SYSTEM_TIME", "EXTENDED_SYS_STATE", "HOME_POSITION",
                                "CURRENT_MODE"),
     "MAV_DATA_STREAM_RAW_SENSORS": ("MAIN_POWER", "WSO100", "DST800", "RUDDER_RAW", "TOKIMEC"),
-    "MAV_DATA_STREAM_RAW_CONTROLLER": ("BASIC_STATE2", "NODE_STATUS", "WAYPOINT_STATUS"),
+    "MAV_DATA_STREAM_RAW_CONTROLLER": ("BASIC_STATE2", "NODE_STATUS", "WAYPOINT_STATUS", "WATER_CURRENT",
+                                       "NAMED_VALUE_FLOAT"),
     # The RC node drives the actuators over CAN; there are no RC_CHANNELS to stream.
     "MAV_DATA_STREAM_RC_CHANNELS": (),
 }
@@ -152,6 +157,7 @@ class TelemetryService:
             "CURRENT_MODE": lambda snap: [identity.current_mode(snap)],
             "HIGH_LATENCY2": self._high_latency2,
             **SeaSlugStreams(ctx).builders(),
+            **WaterCurrentStreams(ctx).builders(),
         }
         self.ids = {getattr(ctx.mavlink, f"MAVLINK_MSG_ID_{name}"): name for name in self.builders}
         self.default_intervals = {name: 1.0 / hz for name, hz in STREAM_SETS[stream_set].items()}

@@ -10,6 +10,7 @@ import math
 
 from autopilot.api import CommandResult, EventKind, MissionFrame, MissionItem, Mode, Refusal
 from autopilot.guidance.corner_plan import LEG_MARGIN_M, CornerManoeuvre, corner_plan
+from autopilot.guidance.drift import crab_heading
 from autopilot.guidance.navigator import Leg
 from autopilot.guidance.turns import anticipated_switch_distance, heading_change, port_turn
 from autopilot.mission.progress import MissionProgress
@@ -192,6 +193,15 @@ class AutoMode(ModeBehaviour):
                 if action.loop:
                     v.event(t, EventKind.MISSION_COMPLETE, "Mission complete; starting over", MAV_SEVERITY_INFO,
                             loop=True)
+                elif v.settings.loiter_at_end and v.navigator.state.leg is not None:
+                    self.progress.complete = True
+                    v.event(t, EventKind.MISSION_COMPLETE, "Mission complete; keeping station at the last waypoint",
+                            MAV_SEVERITY_INFO, loop=False)
+                    last = v.navigator.state.leg
+                    v.loiter.keep_station_at((last[2], last[3]))
+                    if not v.switch_mode(t, Mode.LOITER, "Mission complete", MAV_SEVERITY_INFO).accepted:
+                        v.switch_mode(t, Mode.HOLD, "Mission complete; cannot keep station: holding",
+                                      MAV_SEVERITY_WARNING)
                 else:
                     self.progress.complete = True
                     v.event(t, EventKind.MISSION_COMPLETE, "Mission complete; holding", MAV_SEVERITY_INFO, loop=False)
@@ -224,8 +234,16 @@ class AutoMode(ModeBehaviour):
         following = self.sequencer.following_waypoint() if to_go <= CORNER_LOOKOUT_M else None
         if following is None:
             return None, False
-        plan = corner_plan(port_turn((wp0_n, wp0_e), (wp1_n, wp1_e), following), est.ground_speed,
-                           g.guidance.wheelbase)
+        water, heading_in = v.sensors.water_speed_mps, None
+        if g.drift_corners and est.current.valid and water > 0.0:
+            # In a current the plan turns the heading from one crab angle to the other, at water speed.
+            drift = est.current.usable()
+            heading_in = crab_heading(math.atan2(t_e, t_n), water, drift)
+            heading_out = crab_heading(math.atan2(following[1] - wp1_e, following[0] - wp1_n), water, drift)
+            plan = corner_plan(-math.remainder(heading_out - heading_in, math.tau), water, g.guidance.wheelbase)
+        else:
+            plan = corner_plan(port_turn((wp0_n, wp0_e), (wp1_n, wp1_e), following), est.ground_speed,
+                               g.guidance.wheelbase)
         if plan is None or not plan.fits(length, math.hypot(following[0] - wp1_n, following[1] - wp1_e)):
             return None, False
         if to_go > plan.departure_m:
@@ -233,7 +251,7 @@ class AutoMode(ModeBehaviour):
         course_offset = math.remainder(math.atan2(est.v_east, est.v_north) - math.atan2(t_e, t_n), math.tau)
         if abs(v.navigator.state.crosstrack) > CORNER_MAX_OFFSET_M or abs(course_offset) > CORNER_MAX_COURSE_OFFSET:
             return None, False
-        return CornerManoeuvre(plan, t, leg, (wp1_n, wp1_e, following[0], following[1])), False
+        return CornerManoeuvre(plan, t, leg, (wp1_n, wp1_e, following[0], following[1]), heading_in), False
 
     def _switch_distance(self, v: Vehicle, leg: Leg) -> float:
         """WP_SWITCH_DIST, or farther out where the turn onto the next leg must begin (at most half the leg)."""

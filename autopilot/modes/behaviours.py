@@ -19,6 +19,7 @@ if TYPE_CHECKING:
     from autopilot.guidance.navigator import Leg, Navigator
     from autopilot.guidance.throttle import Throttle
     from autopilot.mission.store import Mission
+    from autopilot.modes.loiter import LoiterMode
     from autopilot.sensing.sensor_state import SensorState
     from autopilot.settings import Settings
 
@@ -45,6 +46,7 @@ class Vehicle(Protocol):
     estimator: Estimator
     navigator: Navigator
     throttle: Throttle
+    loiter: LoiterMode
 
     @property
     def est(self) -> Estimate: ...

@@ -252,3 +252,17 @@ def test_controller_data_records_every_mode_by_its_seaslug_number(mode):
     core.mode = core.modes[mode]
     mav = mavlink_dialect.mavlink().MAVLink(None, srcSystem=1, srcComponent=1)
     assert controller_data_from_snapshot(mav, core.snapshot()).mode == int(SeaSlugMode[mode.name])
+
+
+def test_controller_data_records_the_current_estimate():
+    from dataclasses import replace
+
+    from autopilot.datalogger import controller_data_from_snapshot
+    from autopilot.estimation.current import CurrentEstimate
+
+    snapshot = replace(AutopilotCore().snapshot(), current=CurrentEstimate(0.21, -0.05, 0.04, True))
+    mav = mavlink_dialect.mavlink().MAVLink(None, srcSystem=1, srcComponent=1)
+    packed = controller_data_from_snapshot(mav, snapshot).pack(mav)
+    record = mav.parse_char(packed)
+    assert (record.current_north, record.current_east, record.current_sigma) == (
+        pytest.approx(0.21), pytest.approx(-0.05), pytest.approx(0.04))

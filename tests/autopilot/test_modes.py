@@ -18,5 +18,5 @@ def test_each_mode_behaviour_answers_as_its_mode():
         assert (behaviour.is_autopilot_mode, behaviour.has_manual_input, behaviour.requires_position,
                 behaviour.actuators_live) == (mode.is_autopilot_mode, mode.has_manual_input, mode.requires_position,
                                               mode.actuators_live)
-    assert [m for m in Mode if m.is_autopilot_mode] == [Mode.AUTO, Mode.RETURN, Mode.GUIDED]
+    assert [m for m in Mode if m.is_autopilot_mode] == [Mode.AUTO, Mode.RETURN, Mode.GUIDED, Mode.LOITER]
     assert not Mode.FAULT.actuators_live and Mode.MANUAL.has_manual_input

@@ -44,8 +44,16 @@ def test_fault_reports_as_hold_but_cannot_be_commanded():
 
 
 def test_unknown_rover_modes_are_refused():
-    for rover in (1, 3, 5, 12, 16, 9999):
+    for rover in (1, 3, 12, 16, 9999):
         assert modes.mode_from_custom_mode(rover) is None
+
+
+def test_loiter_is_ardurovers_mode_5_and_a_position_hold():
+    assert modes.mode_from_custom_mode(5) is SeaSlugMode.LOITER
+    assert modes.info(SeaSlugMode.LOITER).name == "Loiter"
+    assert modes.info(SeaSlugMode.LOITER).standard_mode == mav.MAV_STANDARD_MODE_POSITION_HOLD
+    assert modes.mode_from_standard_mode(mav.MAV_STANDARD_MODE_POSITION_HOLD) is SeaSlugMode.LOITER
+    assert SeaSlugMode.LOITER == mav.SEASLUG_MODE_LOITER
 
 
 def test_base_mode_flags_like_ardupilot_rover():

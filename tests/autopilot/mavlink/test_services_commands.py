@@ -53,7 +53,7 @@ def test_base_mode_only_requests_follow_the_thesis_semantics():
     assert core.called("request_mode")[0][1] is Mode.AUTO
 
 
-@pytest.mark.parametrize("params", [(CUSTOM, 5), (CUSTOM, 99), (0, 0), (math.nan, 0)])
+@pytest.mark.parametrize("params", [(CUSTOM, 3), (CUSTOM, 99), (0, 0), (math.nan, 0)])
 def test_unknown_mode_is_denied_with_reason(params):
     core, h = make()
     ack = long(h, mavlink.MAV_CMD_DO_SET_MODE, *params)
@@ -208,8 +208,9 @@ def test_available_modes_all_and_one():
     long(h, mavlink.MAV_CMD_REQUEST_MESSAGE, mavlink.MAVLINK_MSG_ID_AVAILABLE_MODES, 0)
     modes = h.gcs.received("AVAILABLE_MODES")
     assert [(m.mode_index, m.mode_name, m.custom_mode) for m in modes] == [
-        (1, "Manual", 0), (2, "Hold", 4), (3, "Auto", 10), (4, "RTL", 11), (5, "Guided", 15)]  # Fault reports as Hold
-    assert all(m.number_modes == 5 for m in modes)
+        (1, "Manual", 0), (2, "Hold", 4), (3, "Auto", 10), (4, "RTL", 11), (5, "Guided", 15),
+        (6, "Loiter", 5)]  # Fault reports as Hold
+    assert all(m.number_modes == 6 for m in modes)
     # QGC would rename a standard mode ("Mission"), and its ArduPilot plugin's buttons look for "Auto"
     assert {m.standard_mode for m in modes} == {mavlink.MAV_STANDARD_MODE_NON_STANDARD}
     h.gcs.take()
@@ -253,7 +254,7 @@ def test_malformed_bytes_reach_the_services_as_bad_data_and_are_ignored():
 
 def test_set_mode_message_refusal():
     core, h = make()
-    h.send(h.gcs.mav.set_mode_encode(1, CUSTOM, 5))      # Rover Loiter: no SeaSlug counterpart
+    h.send(h.gcs.mav.set_mode_encode(1, CUSTOM, 3))      # Rover Steering: no SeaSlug counterpart
     ack = h.gcs.received("COMMAND_ACK")[0]
     assert (ack.command, ack.result) == (11, mavlink.MAV_RESULT_DENIED) and core.called("request_mode") == []
 

@@ -361,3 +361,18 @@ def test_high_latency2_summarises_the_boat_for_the_satellite_link():
     assert (msg.custom_mode, msg.latitude, msg.heading, msg.target_distance) == (10, 369639000, 45, 123)
     assert (msg.airspeed, msg.groundspeed, msg.battery, msg.wp_num) == (7, 8, 80, 3)
     assert msg.failure_flags == mavlink.HL_FAILURE_FLAG_GPS
+
+
+def test_the_current_estimate_goes_out_as_water_current_and_named_values_for_plots():
+    from autopilot.estimation.current import CurrentEstimate
+
+    core, h = make()
+    core.update(current=CurrentEstimate(0.12, -0.25, 0.03, True))
+    h.run(3.0)
+    water = h.gcs.received("WATER_CURRENT")[-1]
+    assert (water.north, water.east, water.sigma, water.valid) == (
+        pytest.approx(0.12), pytest.approx(-0.25), pytest.approx(0.03), 1)
+    named = {m.name: m.value for m in h.gcs.received("NAMED_VALUE_FLOAT")}
+    assert named == {"CUR_N": pytest.approx(0.12), "CUR_E": pytest.approx(-0.25)}
+    counts = counts_over(h, 10.0)
+    assert counts["WATER_CURRENT"] == 10 and counts["NAMED_VALUE_FLOAT"] == 10   # two names at 0.5 Hz
