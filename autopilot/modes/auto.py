@@ -234,14 +234,15 @@ class AutoMode(ModeBehaviour):
         following = self.sequencer.following_waypoint() if to_go <= CORNER_LOOKOUT_M else None
         if following is None:
             return None, False
-        water, heading_in = v.sensors.water_speed_mps, None
+        water, heading_in, plan = v.sensors.water_speed_mps, None, None
         if g.drift_corners and est.current.valid and water > 0.0:
             # In a current the plan turns the heading from one crab angle to the other, at water speed.
             drift = est.current.usable()
             heading_in = crab_heading(math.atan2(t_e, t_n), water, drift)
             heading_out = crab_heading(math.atan2(following[1] - wp1_e, following[0] - wp1_n), water, drift)
             plan = corner_plan(-math.remainder(heading_out - heading_in, math.tau), water, g.guidance.wheelbase)
-        else:
+        if plan is None:   # no current, or the crabbed turn is beyond the table: the still-water plan
+            heading_in = None
             plan = corner_plan(port_turn((wp0_n, wp0_e), (wp1_n, wp1_e), following), est.ground_speed,
                                g.guidance.wheelbase)
         if plan is None or not plan.fits(length, math.hypot(following[0] - wp1_n, following[1] - wp1_e)):
