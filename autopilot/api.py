@@ -1,7 +1,7 @@
 """The contract between the autopilot's functional core and everything that drives it.
 
 The core (`autopilot.core.AutopilotCore`) implements `VehicleCore`; the MAVLink services
-(`autopilot/mavlink/`), the asyncio shell (`autopilot/shell.py`), lockstep evaluation and replay only
+(`autopilot/mavlink/`), the asyncio shell (`autopilot/shell/service.py`), lockstep evaluation and replay only
 use what this module names. Everything takes an explicit time `t` in seconds (monotonic, from the
 shell's clock or the simulation), never the wall clock.
 """

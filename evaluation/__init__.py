@@ -7,10 +7,10 @@
     seaslug bench
 
 Modules, one job each:
-- `runner`: one mission in lockstep SITL (`evaluation.lockstep` harness: plant + core over CAN frames)
+- `runner`: one mission in lockstep SITL (`autopilot.shell.lockstep` harness: plant + core over CAN frames)
   -> `track.TrackRecord`; `crosstrack`: the thesis' crosstrack statistics; `plots`: Figs 5.1-5.3.
 - `datalogger`: the crash-safe tlog (CONTROLLER_DATA per tick, CAN frames, MAVLink, parameters);
-  `autopilot.recording`: how the real-time shell feeds it; `core_driver`: ground-station calls, journalled.
+  `autopilot.shell.recording`: how the real-time shell feeds it; `core_driver`: ground-station calls, journalled.
 - `replay`: a tlog back through a fresh core and MAVLink services; `sweep`: conditions x parameters on Dask; `bench`.
 
 Test-suite budget: the calm trapezoid and bowtie run in full (tests/evaluation/test_thesis_missions.py,

@@ -20,8 +20,8 @@ import tempfile
 import time
 import uuid
 
-from autopilot.loop_timing import DeadlineSchedule, TimingStats
-from evaluation.lockstep import Lockstep
+from autopilot.shell.loop_timing import DeadlineSchedule, TimingStats
+from autopilot.shell.lockstep import Lockstep
 from evaluation.runner import (FIX_TIMEOUT_S, GCS_HEARTBEAT_TICKS, PERIOD_S, EvaluationError, EvaluationSpec,
                                make_core, make_plant, evaluate, mission_items, resolve_mission)
 from seaslug.clock import Clock
@@ -101,9 +101,9 @@ async def _realtime(seconds: float, log_dir: str) -> dict[str, float]:
     import can
 
     from autopilot.mavlink import MavlinkServices
-    from autopilot.shell import AutopilotShell
-    from autopilot.datalogger import Datalogger
-    from autopilot.recording import ShellRecorder, recorded_bus, recorded_link
+    from autopilot.shell.service import AutopilotShell
+    from autopilot.shell.datalogger import Datalogger
+    from autopilot.shell.recording import ShellRecorder, recorded_bus, recorded_link
     from gcs_bridge.link import MavlinkLink
 
     name, waypoints, start = resolve_mission("trapezoid")

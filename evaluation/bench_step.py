@@ -15,7 +15,7 @@ import time
 
 from autopilot.core import AutopilotCore
 from autopilot.estimation.local_frame import LocalFrame
-from evaluation.lockstep import Lockstep
+from autopilot.shell.lockstep import Lockstep
 from sim.config import PlantConfig
 from sim.plant import Plant
 

@@ -17,7 +17,7 @@ import numpy as np
 
 import mavlink_dialect
 from autopilot.api import CommandResult, MissionChange, MissionItem, Mode, ParamResult, VehicleCore
-from autopilot.datalogger import Datalogger
+from autopilot.shell.datalogger import Datalogger
 from mavlink_dialect.enums import MAV_CMD_COMPONENT_ARM_DISARM, MAV_CMD_MISSION_START, MAV_PARAM_TYPE_REAL32
 from mavlink_dialect.frames import from_int, to_int
 

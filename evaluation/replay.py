@@ -1,6 +1,6 @@
 """Replay (thesis §3.3.1): a recorded tlog run back through a fresh control core and MAVLink services.
 
-What the datalogger writes (`autopilot.datalogger`): LOG_SETUP, the parameter table and any mission
+What the datalogger writes (`autopilot.shell.datalogger`): LOG_SETUP, the parameter table and any mission
 restored from storage, then per control step its inputs (MAVLink messages handed to the services,
 CAN frames handed to the core), CONTROL_STEP with the exact step time, what the step sent and its
 CONTROLLER_DATA. Replay builds the core with the recorded parameters (and `overrides`), restores the
@@ -26,7 +26,7 @@ import numpy as np
 
 import mavlink_dialect
 from autopilot.api import MissionItem, Mode
-from autopilot.datalogger import CAN_EXTENDED_FLAG, LOGGER_COMPONENT_ID, NO_CURRENT_SEQ
+from autopilot.shell.datalogger import CAN_EXTENDED_FLAG, LOGGER_COMPONENT_ID, NO_CURRENT_SEQ
 from mavlink_dialect.enums import MAV_SEVERITY_WARNING
 from mavlink_dialect.frames import from_int
 
@@ -120,7 +120,7 @@ class _Replayer:
         from autopilot.core import AutopilotCore
         from autopilot.mavlink import MavlinkServices
         from autopilot.params import ParameterStore
-        from autopilot.persistence import restore_mission
+        from autopilot.shell.persistence import restore_mission
 
         params = ParameterStore()
         for name, value in start.params.items():

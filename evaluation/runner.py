@@ -20,9 +20,9 @@ import numpy as np
 
 from autopilot.api import EventKind, MissionItem, Mode
 from evaluation.core_driver import CoreDriver
-from autopilot.datalogger import Datalogger
+from autopilot.shell.datalogger import Datalogger
 from evaluation.crosstrack import distance_along, mission_legs
-from evaluation.lockstep import Lockstep
+from autopilot.shell.lockstep import Lockstep
 from evaluation.track import (ENDED_COMPLETE, ENDED_HORIZON, NO_LEG, HoldRecord, RunConditions, TrackRecord,
                               make_record)
 from sim.config import DEFAULT_START_LAT, DEFAULT_START_LON

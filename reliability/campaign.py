@@ -28,7 +28,7 @@ import can
 from autopilot.api import Mode
 from autopilot.mavlink import MavlinkServices
 from canbus.n2k import can_id
-from evaluation.lockstep import Lockstep
+from autopilot.shell.lockstep import Lockstep
 from gcs_bridge.lossy_proxy import DOWN, DROP, HOLD, UP, LossModel
 from mavlink_dialect import modes
 from reliability.fuzzing import MAV

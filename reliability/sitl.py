@@ -10,7 +10,7 @@ import math
 from autopilot.api import Mode
 from autopilot.core import AutopilotCore
 from autopilot.params import ParameterStore
-from evaluation.lockstep import Lockstep
+from autopilot.shell.lockstep import Lockstep
 from sim.config import DEFAULT_START_LAT, DEFAULT_START_LON, PlantConfig
 from sim.plant import Plant
 

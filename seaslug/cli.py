@@ -15,7 +15,7 @@ import sys
 SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "sitl": ("seaslug.sitl", "start the SITL plant and the autopilot, ready for QGroundControl on UDP 14550"),
     "sim": ("sim.cli", "run the SITL plant process on a CAN bus"),
-    "autopilot": ("autopilot.cli", "run the autopilot service (field or SITL)"),
+    "autopilot": ("autopilot.shell.cli", "run the autopilot service (field or SITL)"),
     "can-hub": ("canbus.cli", "run the loopback CAN hub (socketcand protocol) that joins SITL processes"),
     "bridge": ("gcs_bridge.cli", "run the MAVLink link layer standalone (e.g. serial radio to UDP)"),
     "mission": ("survey.cli", "plan, preview, upload, download and watch missions"),

@@ -1,6 +1,6 @@
 """A run's measurements from the tlog the autopilot wrote (SITL, lockstep or the boat): one tidy time series.
 
-Where the data is in the tlog (`autopilot.datalogger`):
+Where the data is in the tlog (`autopilot.shell.datalogger`):
 - CONTROLLER_DATA, every control tick: the autopilot's position (lat/lon and local north/east), course
   and speed over ground, heading, water speed, crosstrack, mode and fault bits.
 - CAN_FRAME, every frame the autopilot received: the DST800's 128267 depth and 130310 water
@@ -27,7 +27,7 @@ import can
 import numpy as np
 
 import mavlink_dialect
-from autopilot.datalogger import CAN_EXTENDED_FLAG, FAULT_BITS, OTHER_FAULT_BIT
+from autopilot.shell.datalogger import CAN_EXTENDED_FLAG, FAULT_BITS, OTHER_FAULT_BIT
 from canbus.frames import BusDecoder
 from canbus.nodes import NodeId, PrimaryError
 from mavlink_dialect.modes import SeaSlugMode

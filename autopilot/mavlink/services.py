@@ -5,7 +5,7 @@
     out += services.tick(t)                 # every control step (100 Hz)
 
 `Outgoing.to` is None for every link or the `sender` handle for a reply to one ground station. No
-clock, no sockets, no files: the shell (`autopilot/shell.py`) moves the messages and, when
+clock, no sockets, no files: the shell (`autopilot/shell/service.py`) moves the messages and, when
 `take_save_request()` is true, saves the parameter table.
 """
 from __future__ import annotations

@@ -7,7 +7,7 @@ import pytest
 
 from autopilot.api import EventKind, MissionFrame, Mode
 from autopilot.core import AutopilotCore
-from evaluation.lockstep import Lockstep
+from autopilot.shell.lockstep import Lockstep
 from sim.config import EMULATED_NODES, PlantConfig
 from sim.plant import Plant
 from tests.autopilot.lockstep_setup import crosstrack_of, make

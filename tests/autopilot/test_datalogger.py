@@ -15,7 +15,7 @@ import pytest
 import mavlink_dialect
 from autopilot.api import Mode
 from autopilot.core import AutopilotCore
-from autopilot.datalogger import LOGGER_COMPONENT_ID, Datalogger
+from autopilot.shell.datalogger import LOGGER_COMPONENT_ID, Datalogger
 
 EPOCH = 1_700_000_000.0
 mavutil = mavlink_dialect.mavutil()
@@ -102,7 +102,7 @@ def test_unwritable_directory_is_reported_and_recording_goes_on(tmp_path):
 FULL_DISK_CHILD = textwrap.dedent("""
     import resource, signal, sys
     import mavlink_dialect
-    from autopilot.datalogger import Datalogger
+    from autopilot.shell.datalogger import Datalogger
     mav = mavlink_dialect.mavlink()
     signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # the kernel then refuses writes with EFBIG
     resource.setrlimit(resource.RLIMIT_FSIZE, (4096, 4096))
@@ -133,7 +133,7 @@ def test_full_storage_is_reported_and_the_written_part_stays_readable(tmp_path):
 KILLED_CHILD = textwrap.dedent("""
     import sys, time
     import mavlink_dialect
-    from autopilot.datalogger import Datalogger
+    from autopilot.shell.datalogger import Datalogger
     mav = mavlink_dialect.mavlink()
     logger = Datalogger(sys.argv[1], epoch_s=1.7e9, fsync=True)
     print(logger.path, flush=True)
@@ -169,7 +169,7 @@ def test_a_core_snapshot_becomes_the_ticks_controller_data(tmp_path):
     import numpy as np
 
     from autopilot.api import Mode
-    from evaluation.lockstep import Lockstep
+    from autopilot.shell.lockstep import Lockstep
     from evaluation.runner import EvaluationSpec, make_core, make_plant, resolve_mission
 
     _name, _mission, start = resolve_mission("trapezoid")
@@ -197,7 +197,7 @@ def test_a_core_snapshot_becomes_the_ticks_controller_data(tmp_path):
 def test_controller_data_carries_the_active_leg_and_gps_new_data(tmp_path):
     import numpy as np
 
-    from evaluation.lockstep import Lockstep
+    from autopilot.shell.lockstep import Lockstep
     from evaluation.runner import EvaluationSpec, make_core, make_plant, resolve_mission
     from autopilot.estimation.local_frame import LocalFrame
 
@@ -245,7 +245,7 @@ def test_a_full_file_is_closed_and_the_next_one_restates_the_parameters(tmp_path
 
 @pytest.mark.parametrize("mode", list(Mode))
 def test_controller_data_records_every_mode_by_its_seaslug_number(mode):
-    from autopilot.datalogger import controller_data_from_snapshot
+    from autopilot.shell.datalogger import controller_data_from_snapshot
     from mavlink_dialect.modes import SeaSlugMode
 
     core = AutopilotCore()
@@ -257,7 +257,7 @@ def test_controller_data_records_every_mode_by_its_seaslug_number(mode):
 def test_controller_data_records_the_current_estimate():
     from dataclasses import replace
 
-    from autopilot.datalogger import controller_data_from_snapshot
+    from autopilot.shell.datalogger import controller_data_from_snapshot
     from autopilot.estimation.current import CurrentEstimate
 
     snapshot = replace(AutopilotCore().snapshot(), current=CurrentEstimate(0.21, -0.05, 0.04, True))

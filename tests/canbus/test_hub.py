@@ -12,7 +12,7 @@ import time
 import can
 import pytest
 
-from autopilot.shell import open_bus_from_config
+from autopilot.shell.service import open_bus_from_config
 from canbus.bus import CanBusUnavailable, open_bus
 from canbus.hub import HubThread
 from seaslug.config import load_config

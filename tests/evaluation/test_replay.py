@@ -45,7 +45,7 @@ def test_a_file_without_control_ticks_is_refused(tmp_path):
 
 def test_a_log_without_step_records_is_refused_with_the_reason(tmp_path):
     from autopilot.core import AutopilotCore
-    from autopilot.datalogger import Datalogger
+    from autopilot.shell.datalogger import Datalogger
 
     with Datalogger(tmp_path, epoch_s=1_700_000_000.0, fsync=False) as logger:
         core = AutopilotCore()

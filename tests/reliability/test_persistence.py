@@ -13,14 +13,14 @@ import pytest
 from autopilot.api import MissionItem, Mode
 from autopilot.core import AutopilotCore
 from autopilot.params import ParameterStore
-from autopilot.persistence import MissionFile, MissionKeeper
+from autopilot.shell.persistence import MissionFile, MissionKeeper
 from reliability.sitl import booted_lockstep, lawnmower
 
 WRITER = r"""
 import sys
 from autopilot.api import Mode, MissionItem
 from autopilot.params import ParameterStore
-from autopilot.persistence import MissionFile
+from autopilot.shell.persistence import MissionFile
 mission_path, params_path = sys.argv[1], sys.argv[2]
 store, missions = ParameterStore(), MissionFile(mission_path)
 k = 0

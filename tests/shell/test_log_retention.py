@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from autopilot.log_retention import (Retention, StoredLog, apply_retention, logs_to_delete,
+from autopilot.shell.log_retention import (Retention, StoredLog, apply_retention, logs_to_delete,
                                      retention_from_config)
 from seaslug.config import ConfigError, load_config
 

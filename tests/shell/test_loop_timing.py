@@ -1,6 +1,6 @@
 import pytest
 
-from autopilot.loop_timing import DeadlineSchedule, TimingStats
+from autopilot.shell.loop_timing import DeadlineSchedule, TimingStats
 
 
 def test_deadlines_do_not_drift_when_steps_finish_late():

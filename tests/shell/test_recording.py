@@ -8,10 +8,10 @@ import can
 import mavlink_dialect
 from autopilot.mavlink import MavlinkServices
 from autopilot.params import ParameterStore
-from autopilot.shell import AutopilotShell
-from autopilot.datalogger import Datalogger
+from autopilot.shell.service import AutopilotShell
+from autopilot.shell.datalogger import Datalogger
 from evaluation.runner import EvaluationSpec, make_core, make_plant, resolve_mission
-from autopilot.recording import ShellRecorder, recorded_bus, recorded_link
+from autopilot.shell.recording import ShellRecorder, recorded_bus, recorded_link
 from gcs_bridge.link import MavlinkLink
 
 

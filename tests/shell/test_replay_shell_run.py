@@ -18,12 +18,12 @@ import pytest
 import mavlink_dialect
 from autopilot.api import Mode
 from autopilot.core import AutopilotCore
-from autopilot.datalogger import Datalogger
+from autopilot.shell.datalogger import Datalogger
 from autopilot.mavlink import MavlinkServices
 from autopilot.params import ParameterStore
-from autopilot.persistence import restore_mission
-from autopilot.recording import RestoredMission, ServicesSetup, ShellRecorder, recorded_bus, recorded_link
-from autopilot.shell import AutopilotShell
+from autopilot.shell.persistence import restore_mission
+from autopilot.shell.recording import RestoredMission, ServicesSetup, ShellRecorder, recorded_bus, recorded_link
+from autopilot.shell.service import AutopilotShell
 from evaluation.replay import replay
 from evaluation.runner import EvaluationSpec, make_plant, mission_items, resolve_mission
 from gcs_bridge.link import Received

@@ -6,7 +6,7 @@ import can
 import mavlink_dialect
 from autopilot.core import AutopilotCore
 from autopilot.mavlink import MavlinkServices
-from autopilot.shell import AutopilotShell
+from autopilot.shell.service import AutopilotShell
 from sim.config import PlantConfig
 from sim.plant import Plant
 

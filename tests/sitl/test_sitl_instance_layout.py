@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from autopilot.cli import config_from_args, configure
+from autopilot.shell.cli import config_from_args, configure
 from seaslug.config import load_config
 from seaslug.sitl import _forget_state
 from seaslug.sitl_instance import sitl_instance

@@ -12,7 +12,7 @@ import pytest
 
 from autopilot.core import AutopilotCore
 from autopilot.mavlink import MavlinkServices
-from autopilot.shell import AutopilotShell
+from autopilot.shell.service import AutopilotShell
 from gcs_bridge.link import MavlinkLink
 from survey.formats import wpl_text
 from survey.model import mission_from_positions

@@ -17,7 +17,7 @@ from mavsdk.asyncio.plugins.param import ParamAsync
 
 from autopilot.core import AutopilotCore
 from autopilot.mavlink import MavlinkServices
-from autopilot.shell import AutopilotShell
+from autopilot.shell.service import AutopilotShell
 from gcs_bridge.link import MavlinkLink
 
 

@@ -10,7 +10,7 @@ import pytest
 import mavlink_dialect
 from autopilot.core import AutopilotCore
 from autopilot.mavlink import MavlinkServices
-from evaluation.lockstep import Lockstep
+from autopilot.shell.lockstep import Lockstep
 from sim.config import DEFAULT_START_DAYS, DEFAULT_START_SECONDS, PlantConfig
 from sim.plant import Plant
 

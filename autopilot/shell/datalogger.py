@@ -19,7 +19,7 @@ Size: at 100 Hz with every CAN frame and the radio stream set the log grows abou
 2.2 GB a day). A file that reaches `max_file_bytes` (256 MiB by default, `[log] max_file_mb`) is closed
 and the next one opened with the next serial; nothing is ever overwritten, and every file restates the
 setup and all parameters. The logger itself deletes nothing: the shell applies the retention of
-`[log] keep_mb` / `keep_days` (`autopilot.log_retention`).
+`[log] keep_mb` / `keep_days` (`autopilot.shell.log_retention`).
 
 Crash safety: records are written with `os.write` (no user-space buffer survives a crash) as soon as
 the oldest unwritten one is `FLUSH_INTERVAL_S` old in log time, so a kill -9 loses at most that much.

@@ -19,7 +19,7 @@ from typing import Sequence
 import can
 
 from autopilot.api import MissionItem, VehicleCore
-from autopilot.datalogger import Datalogger
+from autopilot.shell.datalogger import Datalogger
 
 PARAMS_EVERY_S = 1.0
 
@@ -36,7 +36,7 @@ class ServicesSetup:
 
 @dataclass(frozen=True)
 class RestoredMission:
-    """What `autopilot.persistence.MissionKeeper` put into the core before the first step."""
+    """What `autopilot.shell.persistence.MissionKeeper` put into the core before the first step."""
 
     items: tuple[MissionItem, ...]
     current: int

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import can
 
-from autopilot.shell import open_bus_from_config
+from autopilot.shell.service import open_bus_from_config
 from canbus.bus import CanBusUnavailable
 
 LISTEN_S = 2.0

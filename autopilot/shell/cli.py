@@ -62,7 +62,7 @@ def overrides_from_args(args: argparse.Namespace) -> dict:
 
 
 async def _main(cfg, clock) -> None:
-    from autopilot.shell import serve
+    from autopilot.shell.service import serve
 
     stop = asyncio.Event()
     loop = asyncio.get_running_loop()
@@ -80,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"seaslug autopilot: {exc}", file=sys.stderr)
         return 2
     if args.check:
-        from autopilot.check import run_checks
+        from autopilot.shell.check import run_checks
 
         return run_checks(cfg)
     from canbus.bus import CanBusUnavailable

@@ -15,9 +15,9 @@ from typing import Callable, Protocol, Sequence
 import can
 
 from autopilot.api import VehicleCore
-from autopilot.datalogger import Datalogger
-from autopilot.loop_timing import DeadlineSchedule, TimingStats
-from autopilot.recording import RestoredMission, ServicesSetup, ShellRecorder, recorded_bus, recorded_link
+from autopilot.shell.datalogger import Datalogger
+from autopilot.shell.loop_timing import DeadlineSchedule, TimingStats
+from autopilot.shell.recording import RestoredMission, ServicesSetup, ShellRecorder, recorded_bus, recorded_link
 from seaslug.clock import Clock
 
 log = logging.getLogger("seaslug.autopilot")
@@ -134,10 +134,10 @@ async def serve(cfg, stop: asyncio.Event, bus: can.BusABC | None = None, clock: 
     """Run the autopilot service described by `cfg` (a `seaslug.config.Config`) until `stop` is set,
     on `clock` (the wall clock unless given)."""
     from autopilot.core import AutopilotCore
-    from autopilot.log_retention import apply_retention, retention_from_config
+    from autopilot.shell.log_retention import apply_retention, retention_from_config
     from autopilot.mavlink import MavlinkServices
     from autopilot.params import ParameterStore
-    from autopilot.persistence import MissionFile, MissionKeeper
+    from autopilot.shell.persistence import MissionFile, MissionKeeper
     from gcs_bridge.link import MavlinkLink
 
     clock = clock or Clock()
