@@ -47,6 +47,11 @@ VARIABLES: dict[str, tuple[str | None, str, str]] = {
     "crosstrack": (None, "m", "crosstrack error from the active mission leg, positive right of it"),
     "north": (None, "m", "north of the autopilot's local origin"),
     "east": (None, "m", "east of the autopilot's local origin"),
+    "current_north": ("northward_sea_water_velocity", "m s-1",
+                      "surface current north, the autopilot's estimate (GPS against DST800 water speed)"),
+    "current_east": ("eastward_sea_water_velocity", "m s-1",
+                     "surface current east, the autopilot's estimate (GPS against DST800 water speed)"),
+    "current_sigma": (None, "m s-1", "1-sigma uncertainty of each component of the current estimate"),
 }
 _CSV_UNITS = {"m": "m", "degree_C": "degC", "m s-1": "mps", "degree": "deg", "Pa": "Pa", "1": "ratio"}
 _ANGLES = {"cog", "yaw", "wind_from_direction", "apparent_wind_angle"}
@@ -126,8 +131,8 @@ def dataset(run: RunLog):
         "title": f"SeaSlug survey {run.name}",
         "summary": "Surface water depth and temperature (Airmar DST800) and wind, air temperature and pressure "
                    "(Maretron WSO100) along the SeaSlug autonomous surface vessel's track, with its navigation "
-                   "and autopilot mode, from the autopilot's tlog. No salinity: the boat's CTD logs to its own memory. "
-                   "No current estimate: the autopilot makes none.",
+                   "and autopilot mode and its estimate of the surface current, from the autopilot's tlog. No salinity: "
+                   "the boat's CTD logs to its own memory.",
         "keywords": "sea floor depth, sea water temperature, wind speed, air temperature, air pressure, "
                     "autonomous surface vessel, trajectory",
         "id": run.name,

@@ -116,6 +116,10 @@ def summary(run: RunLog) -> dict:
     for name, column in (("depth", "depth"), ("water_temperature", "water_temperature"), ("wind", "wind_speed"),
                          ("air_temperature", "air_temperature"), ("air_pressure", "air_pressure")):
         coverage[name] = round(float(np.isfinite(table[column]).mean()) if rows else 0.0, 4)
+    valid = np.isfinite(table["current_north"])
+    current = ({"north_mps": round(float(np.mean(table["current_north"][valid])), 3),
+                "east_mps": round(float(np.mean(table["current_east"][valid])), 3),
+                "valid_share": round(float(valid.mean()), 4)} if valid.any() else None)
     rates = {name: round((r["t"].size - 1) / float(r["t"][-1] - r["t"][0]), 2) if r["t"].size > 1 else 0.0
              for name, r in readings.items()}
     return {
@@ -129,6 +133,7 @@ def summary(run: RunLog) -> dict:
         "actuator_energy_wh": round(energy, 2) if math.isfinite(energy) else None,
         "samples": rows,
         "coverage": coverage,
+        "current": current,
         "reading_rates_hz": rates,
         "records": run.records,
     }
@@ -153,6 +158,9 @@ def format_summary(figures: dict) -> str:
         "energy: " + (f"{energy:.1f} Wh from the actuator bank (127508; the electronics bank's current is not on the bus)"
                       if energy is not None else "no actuator battery readings (127508) in the log"),
         f"data: {figures['samples']} samples; coverage {coverage}",
+        ("current estimate: mean {north_mps:+.3f} m/s north, {east_mps:+.3f} m/s east, valid on {share:.0f} % of "
+         "samples".format(**figures["current"], share=100 * figures["current"]["valid_share"])
+         if figures["current"] else "current estimate: none valid in the log"),
         f"reading rates: depth {rates['depth']} Hz, water temperature {rates['water_temperature']} Hz, "
         f"wind {rates['wind']} Hz, air {rates['air']} Hz",
     ])

@@ -9,7 +9,8 @@ Where the data is in the tlog (`autopilot.shell.datalogger`):
   (`canbus.frames.BusDecoder`), at the sensors' own rates and resolution. (The DST800 and WSO100
   MAVLink messages carry the same readings for a ground station at 1 Hz.)
 Salinity is in no tlog: the SeaSlug's CTD (a Sea-Bird 19plus, thesis §2.2.2) logs to its own memory,
-not the bus. The autopilot has no current estimate yet, so there is no current column.
+not the bus. The autopilot's estimate of the water's drift (its sigma too) comes from CONTROLLER_DATA;
+it is missing (NaN) where the estimate was not valid, and in logs written before it existed.
 
 One row per DST800 reading (1 Hz, the science sensor's clock), or per second of control ticks when the
 log has none; each row takes the navigation of its control tick and each sensor's latest reading, left
@@ -27,6 +28,7 @@ import can
 import numpy as np
 
 import mavlink_dialect
+from autopilot.params import PARAMETERS
 from autopilot.shell.datalogger import CAN_EXTENDED_FLAG, FAULT_BITS, OTHER_FAULT_BIT
 from canbus.frames import BusDecoder
 from canbus.nodes import NodeId, PrimaryError
@@ -38,6 +40,8 @@ _MAGIC_V1, _MAGIC_V2 = 0xFE, 0xFD
 _SIGNED = 0x01
 # Readings older than this at a row are not used (twice the sensor's period).
 MAX_AGE_S = {"dst800": 2.0, "wind": 0.2, "air": 1.0}
+# The autopilot trusts its drift estimate while its sigma is within this (CUR_VALID_SIGMA's default).
+CURRENT_VALID_SIGMA_MPS = next(spec.default for spec in PARAMETERS if spec.name == "CUR_VALID_SIGMA")
 SENSOR_PGNS = (127508, 128259, 128267, 130306, 130310, 130311)
 
 
@@ -111,7 +115,8 @@ def read_run(path: str | Path) -> RunLog:
     nav_id, can_id = mavlink.MAVLINK_MSG_ID_CONTROLLER_DATA, mavlink.MAVLINK_MSG_ID_CAN_FRAME
     decoder = BusDecoder(pgns=SENSOR_PGNS)
     nav: dict[str, list] = {k: [] for k in ("t", "lat", "lon", "north", "east", "sog", "cog", "yaw", "water_speed",
-                                            "crosstrack", "mode", "fault_flags", "fix")}
+                                            "crosstrack", "mode", "fault_flags", "fix",
+                                            "current_north", "current_east", "current_sigma")}
     rows: dict[str, dict[str, list]] = {
         "depth": {"t": [], "depth": []}, "water_temperature": {"t": [], "temperature": []},
         "water_speed": {"t": [], "speed": []}, "wind": {"t": [], "speed": [], "angle": []},
@@ -136,6 +141,8 @@ def read_run(path: str | Path) -> RunLog:
                               ("fault_flags", "fault_flags")):
                 nav[key].append(getattr(msg, attr))
             nav["fix"].append(msg.reset == 0 and (msg.lat != 0 or msg.lon != 0))
+            for key in ("current_north", "current_east", "current_sigma"):
+                nav[key].append(_current_component(msg, key))
             continue
         frame = can.Message(arbitration_id=msg.id & ~CAN_EXTENDED_FLAG, is_extended_id=bool(msg.id & CAN_EXTENDED_FLAG),
                             data=bytes(msg.data[:msg.len]), dlc=msg.len, timestamp=t)
@@ -215,7 +222,8 @@ def tidy(run: RunLog) -> dict[str, np.ndarray]:
     keep = nav["fix"][tick]
     at, tick = at[keep], tick[keep]
     table: dict[str, np.ndarray] = {"time": at}
-    for key in ("lat", "lon", "north", "east", "sog", "cog", "yaw", "water_speed", "crosstrack", "mode", "fault_flags"):
+    for key in ("lat", "lon", "north", "east", "sog", "cog", "yaw", "water_speed", "crosstrack", "mode", "fault_flags",
+                "current_north", "current_east", "current_sigma"):
         table[key] = nav[key][tick]
     dst = MAX_AGE_S["dst800"]
     table["depth"] = _as_of(readings["depth"]["t"], readings["depth"]["depth"], at, dst)
@@ -231,6 +239,15 @@ def tidy(run: RunLog) -> dict[str, np.ndarray]:
         table[f"air_{key}"] = _as_of(air["t"], air[key], at, MAX_AGE_S["air"])
     return table
 
+
+
+def _current_component(msg, key: str) -> float:
+    """A drift field of CONTROLLER_DATA; NaN where the estimate was not valid. A log from before the
+    estimate existed carries the MAVLink 2 extension fields as zeros, sigma included: no estimate."""
+    sigma = msg.current_sigma
+    if not (math.isfinite(sigma) and 0.0 < sigma <= CURRENT_VALID_SIGMA_MPS):
+        return math.nan
+    return getattr(msg, key)
 
 def true_wind(apparent_speed, apparent_angle, heading, sog, cog) -> tuple[np.ndarray, np.ndarray]:
     """True wind speed and the direction it blows from (rad from north, 0..2pi) from the WSO100's

@@ -78,7 +78,8 @@ def test_netcdf_is_a_cf_trajectory_whose_temperature_follows_the_plants_field(bl
     assert ds["trajectory"].attrs["cf_role"] == "trajectory_id"
     assert ds["depth"].attrs["units"] == "m"
     assert ds["water_temperature"].attrs["units"] == "degree_C"
-    assert "current" not in " ".join(ds.variables)          # the autopilot has no current estimate
+    assert ds["current_north"].attrs["standard_name"] == "northward_sea_water_velocity"
+    assert ds["current_east"].attrs["standard_name"] == "eastward_sea_water_velocity"
 
     # Every sample is the field at the boat when the DST800 read it, to the sensor's resolution.
     epoch = ds.attrs["time_coverage_start"]
@@ -90,6 +91,23 @@ def test_netcdf_is_a_cf_trajectory_whose_temperature_follows_the_plants_field(bl
         assert value == pytest.approx(truth[round(float(t), 2)], abs=DST800_RESOLUTION_C / 2 + 1e-9)
     assert temperature.max() - temperature.min() > 1.4       # the boat crossed the 1.5 C front
     assert np.all((ds["depth"].values > 15.0) & (ds["depth"].values < 30.0))
+
+
+def test_the_current_estimate_is_exported_where_it_is_valid(tmp_path):
+    folder = tmp_path / "logs"
+    drift_n, drift_e = 0.2, -0.15
+    evaluate(EvaluationSpec(mission="trapezoid", current_ne=(drift_n, drift_e), horizon_s=400.0, log_dir=str(folder)))
+    (tlog,) = folder.glob("*.tlog")
+    out = tmp_path / "current.nc"
+    code, stdout, stderr = process("export", str(tlog), "--format", "netcdf", "-o", str(out))
+    assert code == 0, stderr
+    ds = xr.open_dataset(out)
+    north, east = ds["current_north"].values, ds["current_east"].values
+    valid = np.isfinite(north)
+    assert valid.mean() > 0.5 and np.array_equal(valid, np.isfinite(east))
+    late = valid & (np.arange(north.size) > north.size // 2)
+    assert np.abs(north[late] - drift_n).max() < 0.05 and np.abs(east[late] - drift_e).max() < 0.05
+    assert ds["current_sigma"].attrs["units"] == "m s-1"
 
 
 def test_csv_has_one_row_per_sample_with_units_in_the_headers(bloom, tmp_path, cli):
