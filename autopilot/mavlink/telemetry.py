@@ -6,14 +6,14 @@ HEARTBEAT and the 30 s STATUSTEXT):
 - "radio": sized for a 57600-baud SiK radio (5760 B/s raw, about 3-4 kB/s usable after ECC and
   duty cycle). Budget 1.5 kB/s for streams, leaving the rest for parameter (50/s,
   1.85 kB/s while a list downloads) and mission transfers, STATUSTEXT and the uplink (QGC's joystick
-  alone is about 0.8 kB/s). Measured 1050 B/s (1450 B/s signed), of which RUDDER_RAW 20, TOKIMEC 54,
-  NODE_STATUS 54, WAYPOINT_STATUS 44 B/s.
+  alone is about 0.8 kB/s). Measured 1101 B/s (1526 B/s signed), of which RUDDER_RAW 20, TOKIMEC 54,
+  NODE_STATUS 54, WAYPOINT_STATUS 44, WATER_CURRENT 28, NAMED_VALUE_FLOAT 25 B/s.
 - "satellite": for a 1200 bit/s modem (150 B/s, thesis future work 5): HEARTBEAT, position every
   5 s, status, navigation progress and the one-message HIGH_LATENCY2 summary every 10 s, batteries
   every 20 s, parameters at 1/s.
-  Measured 49.2 B/s (72.0 B/s signed), leaving room for commands, mission items and STATUSTEXT.
+  Measured 48.9 B/s (71.5 B/s signed), leaving room for commands, mission items and STATUSTEXT.
 - "full": everything at the rates QGC's ArduPilot plugin asks for (loopback / SITL). Measured
-  1685 B/s (2310 B/s signed).
+  1761 B/s (2424 B/s signed).
 The SeaSlug dialect messages (built in `seaslug_streams.py`) keep the firmware's ground-station rates in "radio"
 and "full": RUDDER_RAW, WSO100, DST800, TOKIMEC, NODE_STATUS, WAYPOINT_STATUS, BASIC_STATE2 1 Hz,
 MAIN_POWER 2 Hz. One that has no data yet (RUDDER_RAW before 0x080, TOKIMEC before IMU attitude) is
