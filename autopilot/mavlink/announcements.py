@@ -10,7 +10,7 @@ import math
 
 from autopilot.api import Event, EventKind, Mode, VehicleSnapshot
 
-from .context import SEVERITY_INFO, SEVERITY_NOTICE, Outgoing, ServiceContext
+from .context import SEVERITY_INFO, Outgoing, ServiceContext
 
 NAV_REPORT_PERIOD_S = 30.0
 # A readiness reason is announced once it has held this long, so the start-up moments when the
@@ -61,14 +61,15 @@ class AnnouncementService:
 
     def _readiness_change(self, t: float, reason: str) -> list[Outgoing]:
         """'Not ready for Auto: <reason>' when a reason settles, 'Ready for Auto' when the last one goes
-        (while not navigating: a boat in Auto reports its faults itself)."""
+        (while not navigating: a boat in Auto reports its faults itself). Both are INFO: QGC counts a
+        NOTICE as a warning, and waiting for the GPS at start-up is no warning."""
         if reason != self._readiness[0]:
             self._readiness = (reason, t)
         if reason == self._announced_readiness or t - self._readiness[1] < READINESS_SETTLE_S:
             return []
         self._announced_readiness = reason
         if reason:
-            return self.ctx.statustext(f"Not ready for Auto: {reason}", SEVERITY_NOTICE)
+            return self.ctx.statustext(f"Not ready for Auto: {reason}", SEVERITY_INFO)
         return self.ctx.statustext("Ready for Auto", SEVERITY_INFO)
 
 

@@ -187,21 +187,29 @@ class QgcSession:
         home = self.core.snapshot().home or points[0]
         items = [waypoint(self.gs, 0, *home, frame=0)]
         items += [waypoint(self.gs, i + 1, lat, lon) for i, (lat, lon) in enumerate(points)]
-        harness = _UploadHarness(self)
-        result, _ = upload(harness, items)
+        return self.upload_items(items)
+
+    def upload_items(self, items: list[Any]) -> int | None:
+        """MISSION_COUNT, then each MISSION_ITEM_INT the boat asks for; the MISSION_ACK type."""
+        result, _ = upload(self.harness(), items)
         return result
+
+    def harness(self) -> "_SessionHarness":
+        """This session as the `Harness` the `services_gcs_clients` helpers drive."""
+        return _SessionHarness(self)
 
     # --- what QGC shows ---
     def texts(self, worst_severity: int = mavlink.MAV_SEVERITY_DEBUG) -> list[str]:
         return [m.text for m in self.heard if m.get_type() == "STATUSTEXT" and m.severity <= worst_severity]
 
     def warnings(self) -> list[str]:
-        """STATUSTEXTs QGC lists in its message panel in red/orange (WARNING and worse)."""
+        """STATUSTEXTs at WARNING or worse. QGC's message panel counts NOTICE as a warning too
+        (UASMessageHandler); the recorded run's test holds the connect to that."""
         return self.texts(mavlink.MAV_SEVERITY_WARNING)
 
 
-class _UploadHarness:
-    """The `Harness` interface `services_gcs_clients.upload` drives, on a `QgcSession`."""
+class _SessionHarness:
+    """The `Harness` interface the `services_gcs_clients` helpers drive, on a `QgcSession`."""
 
     def __init__(self, session: QgcSession) -> None:
         self.session = session
