@@ -10,6 +10,8 @@ vehicle that is not flying, Return, Pause, Continue and "Go to location" to one 
 ArduPilot Rover, an armed boat is under way in Auto, Guided and RTL and not in Hold or Fault. The
 SeaSlug boots armed in Manual at the dock, so Manual counts as under way only while the propeller is
 ordered or the boat moves, and for MANUAL_SETTLE_S after, so slowing past the threshold does not flicker.
+A change of armed or under way goes out in a HEARTBEAT at once: otherwise an EXTENDED_SYS_STATE saying
+IN_AIR can reach QGC before the heartbeat saying armed, and QGC shows a disarmed boat flying.
 """
 from __future__ import annotations
 
@@ -35,6 +37,7 @@ class IdentityService:
         self._next_heartbeat: float | None = None
         self.under_way = False
         self._manual_moving_until = -math.inf
+        self._beat_state: tuple[bool, bool] | None = None   # (armed, under way) in the last HEARTBEAT
 
     def update_under_way(self, t: float, snap: VehicleSnapshot) -> None:
         if not snap.actuators_enabled or snap.mode in (Mode.HOLD, Mode.FAULT):
@@ -52,6 +55,7 @@ class IdentityService:
     # --- what we say about ourselves ---
     def heartbeat(self, snap: VehicleSnapshot) -> Any:
         m = self.ctx.mavlink
+        self._beat_state = (snap.actuators_enabled, self.under_way)
         mode = seaslug_mode(snap.mode)
         if snap.mode is Mode.FAULT:
             status = m.MAV_STATE_CRITICAL
@@ -90,7 +94,8 @@ class IdentityService:
 
     # --- the 1 Hz beat and ground-station liveness ---
     def tick(self, t: float, snap: VehicleSnapshot) -> list[Outgoing]:
-        if self._next_heartbeat is not None and t < self._next_heartbeat:
+        changed = self._beat_state != (snap.actuators_enabled, self.under_way)
+        if self._next_heartbeat is not None and t < self._next_heartbeat and not changed:
             return []
         self._next_heartbeat = t + HEARTBEAT_PERIOD_S
         return [Outgoing(self.heartbeat(snap))]

@@ -41,6 +41,7 @@ class VehicleView:
     flying: bool = False
     flight_mode: str = ""
     flying_changes: list[tuple[float, bool]] = field(default_factory=list)
+    flying_while_disarmed: list[float] = field(default_factory=list)   # when "Flying" showed unarmed
 
     def heartbeat(self, t: float, msg: Any) -> None:
         self.armed = bool(msg.base_mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED)
@@ -60,6 +61,8 @@ class VehicleView:
             self._set_flying(t, True)
 
     def _set_flying(self, t: float, flying: bool) -> None:
+        if flying and not self.armed:
+            self.flying_while_disarmed.append(t)
         if flying != self.flying:
             self.flying = flying
             self.flying_changes.append((t, flying))

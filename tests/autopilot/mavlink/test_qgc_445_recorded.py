@@ -206,3 +206,29 @@ def test_the_toolbar_state_is_steady(live_run):
     changes = live_run["session"].vehicle.flying_changes
     gaps = [later[0] - earlier[0] for earlier, later in zip(changes, changes[1:])]
     assert changes and min(gaps) > 2.0
+
+
+def test_qgc_never_sees_a_disarmed_boat_flying(live_run):
+    """Live, the arm in Start Mission was followed by EXTENDED_SYS_STATE IN_AIR 0.8 s before the next
+    HEARTBEAT said armed: QGC showed the disarmed boat flying, then not, then flying again."""
+    assert live_run["session"].vehicle.flying_while_disarmed == []
+
+
+
+def test_arming_reaches_qgc_in_a_heartbeat_at_once():
+    """Start Mission arms in Guided, where the boat is under way as soon as it is armed: the armed,
+    ACTIVE heartbeat goes out in the tick that arms, ahead of any EXTENDED_SYS_STATE saying IN_AIR."""
+    s = QgcSession()
+    s.run_until(lambda: s.core.snapshot().position_fix, 30.0)
+    assert s.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 0.0).result == ACCEPTED
+    assert _mode_and_wait(s, GUIDED, "Guided") == (ACCEPTED, "Guided")
+    s.run(0.5)
+    assert not s.vehicle.armed
+    heard_before = len(s.heard)
+    assert s.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1.0).result == ACCEPTED
+    s.run_until(lambda: s.vehicle.armed, 0.05)
+    assert s.vehicle.armed          # in the tick that armed, not at the next 1 Hz heartbeat
+    s.run(1.5)
+    states = [m for m in s.heard[heard_before:] if m.get_type() in ("HEARTBEAT", "EXTENDED_SYS_STATE")]
+    assert states[0].get_type() == "HEARTBEAT" and states[0].system_status == mavlink.MAV_STATE_ACTIVE
+    assert s.vehicle.flying and s.vehicle.flying_while_disarmed == []
