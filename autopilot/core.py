@@ -32,7 +32,7 @@ from autopilot.sensing.sensor_state import SensorState
 from autopilot.settings import Settings
 from autopilot.snapshot import vehicle_snapshot
 from canbus.frames import BusDecoder
-from mavlink_dialect.enums import MAV_SEVERITY_EMERGENCY, MAV_SEVERITY_INFO, MAV_SEVERITY_NOTICE, MAV_SEVERITY_WARNING
+from mavlink_dialect.enums import MAV_SEVERITY_EMERGENCY, MAV_SEVERITY_INFO, MAV_SEVERITY_WARNING
 
 NOMINAL_DT = 0.01
 MAX_DT = 0.1        # a longer gap (a stalled shell) is integrated as this, not extrapolated blindly
@@ -181,9 +181,9 @@ class AutopilotCore:
         if enabled and self.mode.mode is Mode.FAULT:
             return self._refuse(t, Refusal.DENIED, "leave Fault by switching to Manual first")
         self.armed = enabled
-        self.event(t, EventKind.INFO, "Actuators enabled" if enabled else "Actuators disabled", MAV_SEVERITY_NOTICE)
+        self.event(t, EventKind.INFO, "Actuators enabled" if enabled else "Actuators disabled", MAV_SEVERITY_INFO)
         if not enabled and self.mode.is_autopilot_mode:
-            self.switch_mode(t, Mode.HOLD, "Disarmed: holding", MAV_SEVERITY_NOTICE)
+            self.switch_mode(t, Mode.HOLD, "Disarmed: holding", MAV_SEVERITY_INFO)
         return CommandResult.ok()
 
     def emergency_stop(self, t: float) -> CommandResult:
@@ -227,7 +227,7 @@ class AutopilotCore:
         if self.health.rc_override:
             return self._refuse(t, Refusal.TEMPORARILY_REJECTED, "the RC transmitter drives the actuators")
         self._pending.append(rudder_calibration_frame())
-        self.event(t, EventKind.INFO, "Rudder calibration started", MAV_SEVERITY_NOTICE)
+        self.event(t, EventKind.INFO, "Rudder calibration started", MAV_SEVERITY_INFO)
         return CommandResult.ok()
 
     # ------------------------------------------------------------------ reporting

@@ -17,7 +17,7 @@ from autopilot.mission.progress import MissionProgress
 from autopilot.mission.sequencer import Action, ActionKind, MissionSequencer
 from autopilot.mission.store import CMD_NAV_RETURN_TO_LAUNCH, CMD_NAV_WAYPOINT, GLOBAL_FRAMES, NO_CHANGE, SPEED_TYPE_GROUND
 from autopilot.modes.behaviours import NEUTRAL, Demand, ModeBehaviour, Vehicle, readiness_refusal, steer
-from mavlink_dialect.enums import MAV_SEVERITY_INFO, MAV_SEVERITY_NOTICE, MAV_SEVERITY_WARNING
+from mavlink_dialect.enums import MAV_SEVERITY_INFO, MAV_SEVERITY_WARNING
 
 # Planned corners are looked up within this distance of the corner and start only from steady tracking.
 CORNER_LOOKOUT_M = 40.0
@@ -184,7 +184,7 @@ class AutoMode(ModeBehaviour):
                 self._apply_speed_item(v, t, action.item)
             elif action.kind is ActionKind.RETURN:
                 number = item_number(action.seq)
-                going = v.switch_mode(t, Mode.RETURN, f"Mission item {number}: return to launch", MAV_SEVERITY_NOTICE)
+                going = v.switch_mode(t, Mode.RETURN, f"Mission item {number}: return to launch", MAV_SEVERITY_INFO)
                 self.progress.returning = going.accepted
                 if not going.accepted:
                     v.switch_mode(t, Mode.HOLD, f"Mission item {number}: cannot return ({going.reason}); holding",

@@ -12,7 +12,7 @@ import math
 
 from autopilot.api import CommandResult, EventKind, Mode, Refusal
 from autopilot.modes.behaviours import NEUTRAL, Demand, ModeBehaviour, Vehicle, readiness_refusal, steer
-from mavlink_dialect.enums import MAV_SEVERITY_INFO, MAV_SEVERITY_NOTICE
+from mavlink_dialect.enums import MAV_SEVERITY_INFO
 
 STATION_DRIFT_FACTOR = 2.0
 
@@ -72,6 +72,6 @@ class GuidedMode(ModeBehaviour):
         elif distance <= switch_dist:
             self.arrived = True
             v.navigator.arrived()
-            v.event(t, EventKind.INFO, "Reached the go-to point; keeping station", MAV_SEVERITY_NOTICE)
+            v.event(t, EventKind.INFO, "Reached the go-to point; keeping station", MAV_SEVERITY_INFO)
             return NEUTRAL
         return steer(v, (self.origin[0], self.origin[1], target_n, target_e))

@@ -7,7 +7,7 @@ from autopilot.api import CommandResult, EventKind, Mode, Refusal
 from autopilot.guidance.navigator import Leg
 from autopilot.mission.progress import MissionProgress
 from autopilot.modes.behaviours import NEUTRAL, Demand, ModeBehaviour, Vehicle, readiness_refusal, steer
-from mavlink_dialect.enums import MAV_SEVERITY_INFO, MAV_SEVERITY_NOTICE
+from mavlink_dialect.enums import MAV_SEVERITY_INFO
 
 
 class ReturnMode(ModeBehaviour):
@@ -26,7 +26,7 @@ class ReturnMode(ModeBehaviour):
             return CommandResult.refused(Refusal.TEMPORARILY_REJECTED, "no home position")
         home_n, home_e = frame.to_local(*home)
         self.leg = (v.est.north, v.est.east, home_n, home_e)
-        v.event(t, EventKind.INFO, "Returning home", MAV_SEVERITY_NOTICE)
+        v.event(t, EventKind.INFO, "Returning home", MAV_SEVERITY_INFO)
         return CommandResult.ok()
 
     def exit(self, v: Vehicle, t: float) -> None:
@@ -43,6 +43,6 @@ class ReturnMode(ModeBehaviour):
                 self.progress.complete = True
                 v.event(t, EventKind.MISSION_COMPLETE, "Mission complete: home reached", MAV_SEVERITY_INFO,
                         loop=False)
-            v.switch_mode(t, Mode.HOLD, "Home reached; holding", MAV_SEVERITY_NOTICE)
+            v.switch_mode(t, Mode.HOLD, "Home reached; holding", MAV_SEVERITY_INFO)
             return NEUTRAL
         return steer(v, self.leg)

@@ -153,6 +153,7 @@ def live_run():
     r["arm"] = s.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1.0).result
     s.run(3.0)
     r["armed"] = (s.vehicle.armed, s.vehicle.flying)
+    r["all_texts"] = [m for m in s.heard if m.get_type() == "STATUSTEXT"]
     return r
 
 
@@ -167,6 +168,13 @@ def test_nothing_at_connect_reaches_qgcs_warning_count(live_run):
     texts = [(m.severity, m.text) for m in live_run["connect_texts"]]
     assert [t for t in texts if t[0] <= mavlink.MAV_SEVERITY_NOTICE] == [], texts
     assert any(text == "Not ready for Auto: waiting for GPS" for _, text in texts)   # said, as INFO
+
+
+def test_no_button_of_a_nominal_run_reaches_qgcs_warning_count(live_run):
+    """Arming, Return, home reached, go-to reached: routine texts go out as INFO, as ArduPilot's do."""
+    texts = [(m.severity, m.text) for m in live_run["all_texts"]]
+    assert [t for t in texts if t[0] <= mavlink.MAV_SEVERITY_NOTICE] == [], texts
+    assert any(text == "Home reached; holding" for _, text in texts)
 
 
 def test_the_ftp_request_gets_a_prompt_nak(live_run):
