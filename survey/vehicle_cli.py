@@ -21,8 +21,8 @@ from survey.vehicle import DEFAULT_URL, VehicleError, connect
 
 EXIT_ERROR = 1
 EXIT_INTERRUPTED = 130
-MODES = {"manual": SeaSlugMode.MANUAL, "hold": SeaSlugMode.HOLD, "auto": SeaSlugMode.AUTO,
-         "return": SeaSlugMode.RETURN}
+MODES = {"manual": SeaSlugMode.MANUAL, "hold": SeaSlugMode.HOLD, "loiter": SeaSlugMode.LOITER,
+         "auto": SeaSlugMode.AUTO, "return": SeaSlugMode.RETURN}
 
 
 def _finite(text: str) -> float:
