@@ -28,7 +28,6 @@ import can
 import numpy as np
 
 import mavlink_dialect
-from autopilot.params import PARAMETERS
 from autopilot.shell.datalogger import CAN_EXTENDED_FLAG, FAULT_BITS, OTHER_FAULT_BIT
 from canbus.frames import BusDecoder
 from canbus.nodes import NodeId, PrimaryError
@@ -40,8 +39,6 @@ _MAGIC_V1, _MAGIC_V2 = 0xFE, 0xFD
 _SIGNED = 0x01
 # Readings older than this at a row are not used (twice the sensor's period).
 MAX_AGE_S = {"dst800": 2.0, "wind": 0.2, "air": 1.0}
-# The autopilot trusts its drift estimate while its sigma is within this (CUR_VALID_SIGMA's default).
-CURRENT_VALID_SIGMA_MPS = next(spec.default for spec in PARAMETERS if spec.name == "CUR_VALID_SIGMA")
 SENSOR_PGNS = (127508, 128259, 128267, 130306, 130310, 130311)
 
 
@@ -242,12 +239,10 @@ def tidy(run: RunLog) -> dict[str, np.ndarray]:
 
 
 def _current_component(msg, key: str) -> float:
-    """A drift field of CONTROLLER_DATA; NaN where the estimate was not valid. A log from before the
-    estimate existed carries the MAVLink 2 extension fields as zeros, sigma included: no estimate."""
-    sigma = msg.current_sigma
-    if not (math.isfinite(sigma) and 0.0 < sigma <= CURRENT_VALID_SIGMA_MPS):
-        return math.nan
-    return getattr(msg, key)
+    """A drift field of CONTROLLER_DATA: the datalogger writes NaN where the estimate was not valid. A
+    log from before the estimate existed carries the MAVLink 2 extension fields as zeros, sigma
+    included: no estimate."""
+    return getattr(msg, key) if msg.current_sigma != 0.0 else math.nan
 
 def true_wind(apparent_speed, apparent_angle, heading, sog, cog) -> tuple[np.ndarray, np.ndarray]:
     """True wind speed and the direction it blows from (rad from north, 0..2pi) from the WSO100's

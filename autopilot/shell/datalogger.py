@@ -137,7 +137,9 @@ def controller_data_from_snapshot(mav, snapshot: VehicleSnapshot,
         prop_speed=_finite(snapshot.prop_rpm),
         mode=int(SeaSlugMode[snapshot.mode.name]),
         fault_flags=fault_flags(snapshot),
-        current_north=_finite(snapshot.current.north), current_east=_finite(snapshot.current.east),
+        # the drift as guidance uses it: missing (NaN) while the estimate is not valid; sigma always
+        current_north=_finite(snapshot.current.north) if snapshot.current.valid else math.nan,
+        current_east=_finite(snapshot.current.east) if snapshot.current.valid else math.nan,
         current_sigma=_finite(snapshot.current.sigma),
     )
 

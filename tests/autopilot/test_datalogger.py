@@ -266,3 +266,16 @@ def test_controller_data_records_the_current_estimate():
     record = mav.parse_char(packed)
     assert (record.current_north, record.current_east, record.current_sigma) == (
         pytest.approx(0.21), pytest.approx(-0.05), pytest.approx(0.04))
+
+
+def test_controller_data_leaves_out_a_current_estimate_that_is_not_valid():
+    from dataclasses import replace
+
+    from autopilot.shell.datalogger import controller_data_from_snapshot
+    from autopilot.estimation.current import CurrentEstimate
+
+    snapshot = replace(AutopilotCore().snapshot(), current=CurrentEstimate(0.21, -0.05, 0.3, False))
+    mav = mavlink_dialect.mavlink().MAVLink(None, srcSystem=1, srcComponent=1)
+    record = mav.parse_char(controller_data_from_snapshot(mav, snapshot).pack(mav))
+    assert math.isnan(record.current_north) and math.isnan(record.current_east)
+    assert record.current_sigma == pytest.approx(0.3)
